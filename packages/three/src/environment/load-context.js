@@ -1,0 +1,137 @@
+import { CodecError } from '@hdre/core';
+
+/**
+ * What every format's loader shares while one `loadEnvironment` call runs: byte counts and
+ * progress events, `onUpdate` snapshots, the abort checks between steps, the yield that lets the
+ * page draw between chunks, and the one error the promise rejects with.
+ *
+ * Callbacks stop for good once the signal is aborted or the load has settled: a superseded load
+ * never reports anything after its caller moved on.
+ */
+
+/** @typedef {'header' | 'levels' | 'background' | 'panorama' | 'prefilter' | 'done'} LoadStage */
+
+/**
+ * @param {string} url
+ * @param {{signal?: AbortSignal, onProgress?: (p: {stage: LoadStage, bytesLoaded: number, bytesTotal: number, level?: number}) => void,
+ *   onUpdate?: (source: any) => void}} callbacks
+ */
+export function createLoadContext(url, callbacks) {
+  const { signal, onProgress, onUpdate } = callbacks;
+  let settled = false;
+  let bytesLoaded = 0;
+  let bytesTotal = 0;
+  /** @type {LoadStage} */
+  let stage = 'header';
+  /** @type {number | undefined} */
+  let level;
+
+  const quiet = () => settled || signal?.aborted === true;
+  const emit = () => {
+    if (quiet() || !onProgress) return;
+    if (bytesTotal < bytesLoaded) bytesTotal = bytesLoaded;
+    onProgress(level === undefined ? { stage, bytesLoaded, bytesTotal } : { stage, bytesLoaded, bytesTotal, level });
+  };
+
+  return {
+    url,
+    /** Counts bytes received and reports them. @param {number} count */
+    addBytes(count) {
+      bytesLoaded += count;
+      emit();
+    },
+    /** The bytes the plan will fetch in all (never below what has arrived). @param {number} total */
+    setTotal(total) {
+      bytesTotal = Math.max(total, bytesLoaded);
+    },
+    get bytesLoaded() {
+      return bytesLoaded;
+    },
+    get bytesTotal() {
+      return Math.max(bytesTotal, bytesLoaded);
+    },
+    /** Moves to a stage and reports it. @param {LoadStage} next @param {number} [levelIndex] */
+    stage(next, levelIndex) {
+      stage = next;
+      level = levelIndex;
+      emit();
+    },
+    /**
+     * Hands the caller a snapshot of the source (its own objects and arrays, sharing the face data),
+     * so later progress never changes what an earlier update showed.
+     * @template {{levels?: any[], warnings: string[]}} T
+     * @param {T} source
+     */
+    update(source) {
+      if (quiet() || !onUpdate) return;
+      onUpdate(snapshot(source, bytesLoaded, Math.max(bytesTotal, bytesLoaded)));
+    },
+    /**
+     * Final byte counts written into the source.
+     * @template {{levels?: any[], warnings: string[]}} T
+     * @param {T} source
+     * @returns {T}
+     */
+    finish(source) {
+      return snapshot(source, bytesLoaded, Math.max(bytesTotal, bytesLoaded));
+    },
+    /** Throws the abort reason when the load was aborted. */
+    check() {
+      if (signal?.aborted) throw signal.reason;
+    },
+    /** A macrotask break (the page can draw, input runs), then the abort check. */
+    async yield() {
+      await nextTask();
+      if (signal?.aborted) throw signal.reason;
+    },
+    /** No callbacks after this. */
+    settle() {
+      settled = true;
+    },
+    /**
+     * The one error the promise rejects with: the abort reason as it is; a CodecError re-made with
+     * the URL in front (same format, offset and field; `cause` the original); other errors with the
+     * URL in their message, as they are when they already name it.
+     * @param {unknown} error
+     */
+    failure(error) {
+      if (signal?.aborted) return signal.reason;
+      if (error instanceof CodecError) {
+        if (error.message.includes(url)) return error;
+        const prefix = `${error.format}: `;
+        const rest = error.message.startsWith(prefix) ? error.message.slice(prefix.length) : error.message;
+        const wrapped = new CodecError(error.format, `${url}: ${rest}`, { cause: error });
+        wrapped.offset = error.offset;
+        wrapped.field = error.field;
+        return wrapped;
+      }
+      if (error instanceof Error) {
+        if (error.message.includes(url)) return error;
+        return new Error(`${url}: ${error.message}`, { cause: error });
+      }
+      return new Error(`${url}: ${String(error)}`, { cause: error });
+    },
+  };
+}
+
+/** @typedef {ReturnType<typeof createLoadContext>} LoadContext */
+
+/**
+ * @template {{levels?: any[], warnings: string[], background?: any}} T
+ * @param {T} source @param {number} bytesLoaded @param {number} bytesTotal @returns {T}
+ */
+function snapshot(source, bytesLoaded, bytesTotal) {
+  const copy = { ...source, bytesLoaded, bytesTotal, warnings: [...source.warnings] };
+  if (Array.isArray(source.levels)) copy.levels = source.levels.map((l) => ({ ...l, faces: l.faces && [...l.faces] }));
+  if (source.background && typeof source.background === 'object' && 'faces' in source.background) {
+    copy.background = { ...source.background, faces: source.background.faces && [...source.background.faces] };
+  }
+  return copy;
+}
+
+/** setImmediate where there is one (Node: no 1 ms timer clamp), else a zero timeout (browsers). */
+function nextTask() {
+  return new Promise((resolve) =>
+    typeof setImmediate === 'function' ? setImmediate(resolve) : setTimeout(resolve, 0),
+  );
+}
