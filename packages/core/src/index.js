@@ -100,3 +100,32 @@ export {
 /** @typedef {import('./prefilter/bright-texels.js').BrightTexels} BrightTexels */
 export { buildMergeTables } from './merge/merge-tables.js';
 export { importanceSampleTable } from './prefilter/importance-rows.js';
+export { LOG_AVERAGE_DELTA, sceneLuminance, logAverageLuminance } from './tonemap/log-average-luminance.js';
+export { PHOTOGRAPHIC_DEFAULTS, photographicCurve, photographicSetup, reinhard } from './tonemap/photographic.js';
+export {
+  EXPONENTIAL_DEFAULTS,
+  ATMOS_DEFAULTS,
+  exponentialCurve,
+  exponentialSetup,
+  atmos,
+} from './tonemap/exponential.js';
+export { NEUTRAL_START_COMPRESSION, NEUTRAL_DESATURATION, neutralToneMap } from './tonemap/khronos-neutral.js';
+export { ACES_EXPOSURE_BIAS, ACES_INPUT_MATRIX, ACES_OUTPUT_MATRIX, acesFilmicToneMap } from './tonemap/aces-filmic.js';
+export {
+  REC709_TO_REC2020,
+  REC2020_TO_REC709,
+  AGX_INSET_MATRIX,
+  AGX_OUTSET_MATRIX,
+  AGX_MIN_EV,
+  AGX_MAX_EV,
+  agxToneMap,
+} from './tonemap/agx.js';
+export {
+  TONE_MAPPINGS,
+  TONE_MAPPING_DEFAULTS,
+  SCENE_KEYED_TONE_MAPPINGS,
+  MAX_EXPOSURE_EV,
+  MAX_EXPOSED_VALUE,
+  resolveToneMapOptions,
+} from './tonemap/tone-mappings.js';
+export { toneMap, toneMapPixel, createToneMapper } from './tonemap/tone-map.js';

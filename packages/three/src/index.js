@@ -6,3 +6,4 @@ export { mergeInWorker } from './workers/merge-in-worker.js';
 export { prefilterGgxGpu, GPU_PREFILTER_DEFAULTS } from './prefilter/gpu-prefilter.js';
 export { loadEnvironment, LOAD_ENVIRONMENT_DEFAULTS } from './environment/load-environment.js';
 export { detectEnvironmentFormat, ENVIRONMENT_FORMATS } from './environment/detect-environment-format.js';
+export { createToneMapPass } from './tonemap/tone-map-pass.js';
