@@ -58,7 +58,7 @@ describe('hdre usage', () => {
     [['info'], /info takes one FILE, got 0/],
     [['info', 'a.hdr', '--bogus'], /unknown option --bogus/],
     [['convert', 'a.hdr'], /convert needs -o OUT/],
-    [['convert', 'a.hdr', '-o', 'b.jpg'], /b\.jpg: unknown output format/],
+    [['convert', 'a.hdr', '-o', 'b.gif'], /b\.gif: unknown output format/],
     [['convert', 'a.hdr', '-o', 'b.hdr', '--level', 'x'], /--level must be a whole number/],
     [['convert', 'a.hdr', '-o', 'b.hdr', '--exposure', '-2'], /--exposure applies to \.png previews only/],
     [['convert', 'a.hdr', '-o', 'b.png', '--exposure'], /--exposure needs a value/],

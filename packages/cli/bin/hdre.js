@@ -26,7 +26,8 @@ assemble  bracketed PNG (8/16-bit) or JPEG photos of one scene -> linear radianc
           --align: shift frames onto the one of middle brightness (Ward's median threshold bitmaps).
           --json: one object {width, height, exposures, exposureSource, response, shifts,
             clippedPixels, darkPixels, warnings, timings, ...} on stdout; else a summary on stderr.
-bake      an equirectangular panorama (.hdr, .exr; .png / .jpg read as 8-bit sRGB, so clipped at 1)
+bake      an equirectangular panorama (.hdr, .exr, UltraHDR gain-map .jpg; plain .png / .jpg read as
+            8-bit sRGB, so clipped at 1)
             or a .hdre (its level 0) -> HDRE v4: GGX-prefiltered levels N, N/2, ... 8 (roughness
             1 - sqrt(1 - k/(L-1)), stored per level), 9 radiance SH, an analytic sun.
           --size N: level-0 face, a power of two up to 2048 (default 256; a .hdre keeps its own).
@@ -55,6 +56,10 @@ convert   IN.hdre -> OUT.hdr | .exr: level K (--level, default 0) as a 4N x 2N e
             (six, N..N/32); else re-bake with hdre bake --legacy v3.
           IN.hdr | .exr -> OUT.hdr | .exr: converted (.exr: 32-bit float RGBA, ZIP; .hdr: RGBE,
             negative values set to 0).
+          any -> OUT.jpg: UltraHDR (gain-map JPEG, Ultra HDR v1 / Adobe gain map 1.0): an SDR base
+            (linear values clipped at 1, sRGB) plus a full-resolution RGB gain map up to 2^24;
+            --quality Q (1..100, default 90) for both JPEGs. Readable by three's UltraHDRLoader.
+          IN.jpg (UltraHDR) is read by info, convert and bake; a plain JPEG only by bake/assemble.
           any -> OUT.png: an 8-bit sRGB preview, linear values x 2^EV (--exposure EV, default 0),
             clipped to [0, 1], exact sRGB encoding. No tone-mapping operator yet: plan on
             --exposure -4 .. 0 to see indoor scenes.
@@ -73,7 +78,7 @@ const COMMANDS = {
   info: { run: runInfo, options: { json: false } },
   convert: {
     run: runConvert,
-    options: { json: false, output: true, level: true, exposure: true, encoding: true, legacy: true },
+    options: { json: false, output: true, level: true, exposure: true, quality: true, encoding: true, legacy: true },
   },
 };
 const SHORT = { o: 'output', h: 'help' };

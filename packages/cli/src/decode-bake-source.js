@@ -2,10 +2,11 @@ import { CodecError, createImage, decodeAnyHdre, decodeHdr, srgbToLinear } from 
 import { decodeExr } from '@hdre/three';
 import { InputError } from './cli-errors.js';
 import { decodeLdr } from './decode-ldr.js';
+import { decodeUltraHdrFile } from './read-ultrahdr.js';
 
 /**
  * The first stage of a bake (bake-environment.js): an input file's bytes → a linear radiance
- * panorama (.hdr, .exr; .png / .jpg as 8-bit sRGB) or cube (.hdre: level 0, legacy or v4), with the
+ * panorama (.hdr, .exr, UltraHDR gain-map .jpg; plain .png / .jpg as 8-bit sRGB) or cube (.hdre: level 0, legacy or v4), with the
  * decoders' NaN/Inf policy, the input's sun (v4) and the provenance of its assembly when it carries
  * one: a Radiance header comment `# HDRE-ASSEMBLY {json}` or an OpenEXR string attribute
  * `hdreAssembly` holding a JSON object.
@@ -53,6 +54,10 @@ export function decodeBakeSource({ path, format, bytes }, nonFinite, warnings) {
       image = d.image;
       const text = exrStringAttribute(bytes, ASSEMBLY_ATTRIBUTE);
       if (text !== null) assembly = parseAssembly(text, warnings);
+    } else if (format === 'ultrahdr') {
+      const d = decodeUltraHdrFile(bytes, { nonFinite });
+      warnings.push(...d.warnings);
+      image = d.image;
     } else if (format === 'png' || format === 'jpeg') {
       const d = decodeLdr(bytes, path);
       warnings.push(...d.warnings);

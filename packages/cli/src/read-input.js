@@ -1,13 +1,14 @@
 import { readFileSync, statSync } from 'node:fs';
 import { extname } from 'node:path';
-import { CodecError, decodeHdr, decodeHdreLegacy } from '@hdre/core';
+import { CodecError, decodeHdr, decodeHdreLegacy, hasGainMapSignal } from '@hdre/core';
 import { decodeExr } from '@hdre/three';
 import { InputError } from './cli-errors.js';
+import { decodeUltraHdrFile } from './read-ultrahdr.js';
 
 /** Largest input read: 2 GiB (beyond it a file is no environment map this tool can hold). */
 export const MAX_INPUT_BYTES = 2 * 1024 ** 3;
 
-/** Magic numbers: Radiance "#?", OpenEXR 76 2f 31 01, HDRE "HDRE" (legacy and v4). */
+/** Magic numbers: Radiance "#?", OpenEXR 76 2f 31 01, HDRE "HDRE" (legacy and v4); UltraHDR is a JPEG (FF D8) whose header signals a gain map. */
 const MAGIC = /** @type {const} */ ([
   ['hdr', [0x23, 0x3f]],
   ['exr', [0x76, 0x2f, 0x31, 0x01]],
@@ -17,7 +18,7 @@ const MAGIC = /** @type {const} */ ([
 const EXTENSIONS = { '.hdr': 'hdr', '.pic': 'hdr', '.exr': 'exr', '.hdre': 'hdre' };
 
 /**
- * @typedef {'hdr' | 'exr' | 'hdre'} InputFormat
+ * @typedef {'hdr' | 'exr' | 'hdre' | 'ultrahdr'} InputFormat
  * @typedef {{path: string, format: InputFormat, bytes: Uint8Array}} Input
  */
 
@@ -56,17 +57,21 @@ export function readInput(path) {
  * @returns {InputFormat}
  */
 export function detectFormat(bytes, path) {
+  if (hasGainMapSignal(bytes)) return 'ultrahdr';
   for (const [format, magic] of MAGIC) {
     if (bytes.length >= magic.length && magic.every((b, i) => bytes[i] === b)) return format;
   }
   const byName = EXTENSIONS[extname(path).toLowerCase()];
   if (byName) return byName;
   const head = Array.from(bytes.subarray(0, 4), (b) => b.toString(16).padStart(2, '0')).join(' ');
+  if (bytes.length >= 2 && bytes[0] === 0xff && bytes[1] === 0xd8) {
+    throw new InputError(path, `unknown format: a plain JPEG without a gain map, not UltraHDR (first bytes ${head})`);
+  }
   throw new InputError(path, `unknown format: not Radiance .hdr, OpenEXR or HDRE (first bytes ${head})`);
 }
 
 /**
- * @typedef {{kind: 'image', format: 'hdr' | 'exr', image: import('@hdre/core').FloatImage, header: any, warnings: string[]}} DecodedImage
+ * @typedef {{kind: 'image', format: 'hdr' | 'exr' | 'ultrahdr', image: import('@hdre/core').FloatImage, header: any, warnings: string[]}} DecodedImage
  * @typedef {{kind: 'hdre', format: 'hdre', hdre: ReturnType<typeof decodeHdreLegacy>, warnings: string[]}} DecodedHdre
  */
 
@@ -86,6 +91,10 @@ export function decodeInput(input, options = {}) {
     if (input.format === 'hdr') {
       const { image, header } = decodeHdr(input.bytes, { nonFinite });
       return { kind: 'image', format: 'hdr', image, header, warnings: header.warnings };
+    }
+    if (input.format === 'ultrahdr') {
+      const { image, layout, warnings } = decodeUltraHdrFile(input.bytes, { nonFinite });
+      return { kind: 'image', format: 'ultrahdr', image, header: layout, warnings };
     }
     const { image, header, warnings } = decodeExr(input.bytes, { nonFinite });
     return { kind: 'image', format: 'exr', image, header, warnings };

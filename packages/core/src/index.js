@@ -129,3 +129,7 @@ export {
   resolveToneMapOptions,
 } from './tonemap/tone-mappings.js';
 export { toneMap, toneMapPixel, createToneMapper } from './tonemap/tone-map.js';
+export { GAIN_MAP_DEFAULTS, computeGainMap } from './codecs/ultrahdr/gain-map.js';
+export { encodeUltraHdr } from './codecs/ultrahdr/encode-ultrahdr.js';
+export { decodeUltraHdr } from './codecs/ultrahdr/decode-ultrahdr.js';
+export { readUltraHdrMetadata, hasGainMapSignal } from './codecs/ultrahdr/read-ultrahdr-metadata.js';

@@ -19,10 +19,11 @@ import { encodePngRgb8 } from '../png.js';
 import { decodeInput, readInput } from '../read-input.js';
 import { writeOutputAtomic } from '../write-output.js';
 import { decodeHdreFile } from './info.js';
+import { encodeUltraHdrWithStats } from '../write-ultrahdr.js';
 
 /** `hdre convert IN -o OUT [--level K] [--exposure EV] [--encoding E] [--legacy v3] [--json]` */
 export const CONVERT_USAGE =
-  'hdre convert IN -o OUT.(hdr|exr|hdre|png) [--level K] [--exposure EV] [--encoding f32|f16|rgb9e5|rgbe] [--legacy v3] [--json]';
+  'hdre convert IN -o OUT.(hdr|exr|hdre|png|jpg) [--level K] [--exposure EV] [--quality Q] [--encoding f32|f16|rgb9e5|rgbe] [--legacy v3] [--json]';
 
 const TOOL_VERSION = JSON.parse(readFileSync(new URL('../../package.json', import.meta.url), 'utf8')).version;
 /** Level sizes and roughness a legacy 3.0 reader assumes: N … N/32, 0 then (k + 1)/6. */
@@ -30,7 +31,16 @@ const LEGACY_LEVELS = 6;
 const LEGACY_ROUGHNESS = legacyRoughness(3);
 
 /** Output formats by extension. */
-const OUTPUTS = { '.hdr': 'hdr', '.exr': 'exr', '.hdre': 'hdre', '.png': 'png' };
+const OUTPUTS = {
+  '.hdr': 'hdr',
+  '.exr': 'exr',
+  '.hdre': 'hdre',
+  '.png': 'png',
+  '.jpg': 'ultrahdr',
+  '.jpeg': 'ultrahdr',
+};
+/** JPEG quality of an UltraHDR output's two pictures when --quality is not given. */
+const DEFAULT_QUALITY = 90;
 
 /**
  * Converts between .hdre, .hdr, .exr and a .png preview (see bin/hdre.js --help for the rules).
@@ -47,12 +57,16 @@ export async function runConvert({ positionals, flags }, io) {
   const outPath = flags.output;
   if (typeof outPath !== 'string' || outPath === '') throw new UsageError(`convert needs -o OUT: ${CONVERT_USAGE}`);
   const outFormat = OUTPUTS[extname(outPath).toLowerCase()];
-  if (!outFormat) throw new UsageError('unknown output format (use .hdr, .exr, .hdre or .png)', outPath);
+  if (!outFormat) throw new UsageError('unknown output format (use .hdr, .exr, .hdre, .png or .jpg)', outPath);
   const level = flags.level === undefined ? undefined : parseInteger(String(flags.level), '--level');
   const exposure = flags.exposure === undefined ? 0 : parseNumber(String(flags.exposure), '--exposure');
   if (flags.exposure !== undefined && outFormat !== 'png') {
     throw new UsageError('--exposure applies to .png previews only (.hdr and .exr keep the values as they are)');
   }
+  const quality = flags.quality === undefined ? DEFAULT_QUALITY : parseInteger(String(flags.quality), '--quality');
+  if (flags.quality !== undefined && outFormat !== 'ultrahdr')
+    throw new UsageError('--quality applies to .jpg (UltraHDR) outputs only');
+  if (quality < 1 || quality > 100) throw new UsageError(`--quality must be 1..100, got ${quality}`);
   const progress = (/** @type {string} */ what) => {
     if (io.stderr.isTTY) io.stderr.write(`hdre: ${what}\n`);
   };
@@ -133,6 +147,17 @@ export async function runConvert({ positionals, flags }, io) {
       bytes = await encodeOrExplainAsync(inPath, 'exr', () =>
         encodeExr(image, { pixelType: 'float', compression: 'zip' }),
       );
+    } else if (outFormat === 'ultrahdr') {
+      const clamped = clampNegatives(image);
+      if (clamped.count > 0) warn(`${clamped.count} negative values set to 0 (UltraHDR cannot hold them)`);
+      const written = encodeOrExplain(inPath, 'jpg', () => encodeUltraHdrWithStats(clamped.image, { quality }));
+      bytes = written.bytes;
+      const { peak, peakKept, clippedTexels } = written.stats;
+      if (clippedTexels > 0)
+        warn(
+          `${clippedTexels} gain-map values clipped: values above ${peakKept.toPrecision(4)} (of ${peak.toPrecision(4)}) are lost`,
+        );
+      Object.assign(facts, { quality, gainMapMax: written.metadata.gainMapMax, peakKept });
     } else {
       bytes = encodePngRgb8(image.width, image.height, previewRgb8(image, exposure));
     }

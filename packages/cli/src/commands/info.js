@@ -8,7 +8,7 @@ export const INFO_USAGE = 'hdre info FILE [--json]';
 /**
  * Describes one file: for .hdre (legacy or v4) the version, face size, levels, channels, encoding,
  * largest value, SH, size and chunks (v4 also its sun and manifest); for .hdr / .exr the size,
- * channels, largest value and header facts. Every chunk is decoded (so checksums and payloads are
+ * channels, largest value and header facts; for UltraHDR .jpg the gain map's size and metadata. Every chunk is decoded (so checksums and payloads are
  * checked); non-finite values are repaired (and reported under `warnings`) so that a damaged file
  * can still be described.
  *
@@ -118,6 +118,23 @@ export function describe(file, bytes, decoded) {
     maxValue: largestColourValue(image),
     bytes,
   };
+  if (decoded.format === 'ultrahdr') {
+    const layout = /** @type {import('../../../core/src/codecs/ultrahdr/read-ultrahdr-metadata.js').UltraHdrLayout} */ (
+      header
+    );
+    return {
+      ...common,
+      gainMap: {
+        width: layout.gainMap.width,
+        height: layout.gainMap.height,
+        offset: layout.gainMap.offset,
+        length: layout.gainMap.length,
+      },
+      gainMapMetadata: layout.metadata,
+      locatedBy: layout.locatedBy,
+      warnings: decoded.warnings,
+    };
+  }
   if (decoded.format === 'hdr') {
     return {
       ...common,
@@ -183,6 +200,21 @@ function summary(f) {
       for (const key of ['name', 'licence']) if (h.metadata[key] !== undefined) rows.push([key, h.metadata[key]]);
     }
     if (h.chunks) rows.push(['chunks', String(h.chunks.length)]);
+  } else if (f.format === 'ultrahdr') {
+    const u = /** @type {any} */ (f);
+    const m = u.gainMapMetadata;
+    rows.push(
+      [
+        'format',
+        `UltraHDR gain-map JPEG (hdrgm ${m.version}, located by ${u.locatedBy === 'mpf' ? 'MPF' : 'GContainer'})`,
+      ],
+      ['size', `${u.width} x ${u.height}, gain map ${u.gainMap.width} x ${u.gainMap.height}`],
+      [
+        'gain',
+        `log2 boost ${[m.gainMapMin].flat().map(round).join(' ')} .. ${[m.gainMapMax].flat().map(round).join(' ')}, gamma ${[m.gamma].flat().map(round).join(' ')}, capacity ${round(m.hdrCapacityMin)} .. ${round(m.hdrCapacityMax)}`,
+      ],
+      ['maxValue', String(round(u.maxValue))],
+    );
   } else {
     const i = /** @type {any} */ (f);
     rows.push(
