@@ -7,3 +7,17 @@ export { prefilterGgxGpu, GPU_PREFILTER_DEFAULTS } from './prefilter/gpu-prefilt
 export { loadEnvironment, LOAD_ENVIRONMENT_DEFAULTS } from './environment/load-environment.js';
 export { detectEnvironmentFormat, ENVIRONMENT_FORMATS } from './environment/detect-environment-format.js';
 export { createToneMapPass } from './tonemap/tone-map-pass.js';
+export { HdrePmrem } from './ibl/hdre-pmrem.js';
+export { panoramaToPmrem } from './ibl/panorama-to-pmrem.js';
+export { sunLight } from './ibl/sun-light.js';
+export {
+  planLodSources,
+  lodToRoughness,
+  pmremFaceSize,
+  pmremMaxLod,
+  ROUGHNESS_MATCH,
+  PMREM_LOD_MIN,
+  PMREM_MIN_FACE_SIZE,
+} from './ibl/lod-plan.js';
+export { shDiffuseFaces } from './ibl/sh-diffuse-faces.js';
+export { levelCubeTexture } from './ibl/level-cube-texture.js';

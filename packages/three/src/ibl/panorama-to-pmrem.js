@@ -1,0 +1,127 @@
+import {
+  DataTexture,
+  EquirectangularReflectionMapping,
+  HalfFloatType,
+  LinearFilter,
+  LinearSRGBColorSpace,
+  PMREMGenerator,
+  RGBAFormat,
+} from 'three';
+import { floatsToHalves } from '@hdre/core';
+
+/**
+ * The runtime-prefiltering path for panoramas (.hdr, .exr, UltraHDR .jpg): three's own
+ * PMREMGenerator.fromEquirectangular (r187: GGX VNDF sampling for the sharp lods, exact integration
+ * of a 16-texel source for the three roughest), what a three.js user would do.
+ *
+ * .hdr / .exr: `source.equirect` (RGBA float32, linear, rows top-down, three's equirectUv mapping)
+ * goes up as an RGBA HalfFloat DataTexture (saturated at 65504: half floats filter on every WebGL2
+ * GPU, float32 needs OES_texture_float_linear, and the PMREM is half anyway), rows reversed here so
+ * that texture row 0 is the bottom (equirectUv v = 0 at −Y), EquirectangularReflectionMapping,
+ * LinearSRGBColorSpace. UltraHDR: `source.texture` (three's UltraHDRLoader result) is used as given.
+ *
+ * `prefilterMs` is the wall time of the prefilter including the GPU's work: a 1-texel read-back
+ * of the PMREM waits for it (the first frame would wait for it anyway).
+ *
+ * Returns the PMREM texture (for scene.environment), the equirect texture (for a skybox: three
+ * converts it to a cube itself, WebGLEnvironments getCube) and `dispose()`, which frees the PMREM
+ * and the equirect texture made here; an UltraHDR texture passed in stays the caller's.
+ *
+ * @param {import('three').WebGLRenderer} renderer
+ * @param {{format: 'hdr' | 'exr' | 'ultrahdr', equirect?: {width: number, height: number,
+ *   channels: number, data: Float32Array} | null, texture?: import('three').Texture | null}} source
+ * @returns {{texture: import('three').Texture, background: import('three').Texture, prefilterMs: number,
+ *   dispose: () => void}}
+ */
+export function panoramaToPmrem(renderer, source) {
+  if (!renderer || /** @type {any} */ (renderer).isWebGLRenderer !== true) {
+    throw new TypeError('panoramaToPmrem: renderer must be a THREE.WebGLRenderer');
+  }
+  if (!source || typeof source !== 'object') throw new TypeError('panoramaToPmrem: source must be an object');
+  let equirect;
+  let owned = false;
+  if (source.texture) {
+    equirect = source.texture;
+    if (equirect.mapping !== EquirectangularReflectionMapping) equirect.mapping = EquirectangularReflectionMapping;
+  } else if (source.equirect) {
+    equirect = equirectTexture(source.equirect);
+    owned = true;
+  } else {
+    throw new TypeError('panoramaToPmrem: source needs an equirect image or a texture');
+  }
+  const generator = new PMREMGenerator(renderer);
+  const t0 = performance.now();
+  let target;
+  try {
+    target = generator.fromEquirectangular(equirect);
+    // Wait for the GPU: read one texel of the roughest lod (a synchronous read-back).
+    const previousTarget = renderer.getRenderTarget();
+    const previousFace = renderer.getActiveCubeFace();
+    const previousMip = renderer.getActiveMipmapLevel();
+    const maxLod = target.texture.mipmaps.length - 1;
+    renderer.setRenderTarget(target, 0, maxLod);
+    const gl = renderer.getContext();
+    gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.FLOAT, new Float32Array(4));
+    renderer.setRenderTarget(previousTarget, previousFace, previousMip);
+  } catch (error) {
+    target?.dispose();
+    if (owned) equirect.dispose();
+    throw error;
+  } finally {
+    generator.dispose();
+  }
+  const prefilterMs = performance.now() - t0;
+  let disposed = false;
+  return {
+    texture: target.texture,
+    background: equirect,
+    prefilterMs,
+    dispose() {
+      if (disposed) return;
+      disposed = true;
+      target.dispose();
+      if (owned) equirect.dispose();
+    },
+  };
+}
+
+/**
+ * @param {{width: number, height: number, channels: number, data: Float32Array}} image
+ * @returns {DataTexture}
+ */
+function equirectTexture(image) {
+  const { width, height, channels, data } = image;
+  if (!Number.isInteger(width) || !Number.isInteger(height) || width < 1 || height < 1) {
+    throw new RangeError(`panoramaToPmrem: equirect size must be positive integers, got ${width}×${height}`);
+  }
+  if (channels !== 4 && channels !== 3) throw new RangeError(`panoramaToPmrem: equirect channels must be 3 or 4`);
+  if (!(data instanceof Float32Array) || data.length !== width * height * channels) {
+    throw new TypeError(`panoramaToPmrem: equirect.data must be a Float32Array of ${width}×${height}×${channels}`);
+  }
+  const rowIn = width * channels;
+  const rgba = new Float32Array(width * height * 4);
+  for (let y = 0; y < height; y++) {
+    const from = (height - 1 - y) * rowIn;
+    const to = y * width * 4;
+    if (channels === 4) {
+      rgba.set(data.subarray(from, from + rowIn), to);
+    } else {
+      for (let x = 0; x < width; x++) {
+        rgba[to + 4 * x] = data[from + 3 * x];
+        rgba[to + 4 * x + 1] = data[from + 3 * x + 1];
+        rgba[to + 4 * x + 2] = data[from + 3 * x + 2];
+        rgba[to + 4 * x + 3] = 1;
+      }
+    }
+  }
+  const halves = floatsToHalves(rgba, new Uint16Array(rgba.length), { saturate: true });
+  const texture = new DataTexture(halves, width, height, RGBAFormat, HalfFloatType);
+  texture.mapping = EquirectangularReflectionMapping;
+  texture.colorSpace = LinearSRGBColorSpace;
+  texture.minFilter = LinearFilter;
+  texture.magFilter = LinearFilter;
+  texture.generateMipmaps = false;
+  texture.flipY = false;
+  texture.needsUpdate = true;
+  return texture;
+}
