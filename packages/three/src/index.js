@@ -21,3 +21,22 @@ export {
 } from './ibl/lod-plan.js';
 export { shDiffuseFaces } from './ibl/sh-diffuse-faces.js';
 export { levelCubeTexture } from './ibl/level-cube-texture.js';
+export {
+  ViewerCore,
+  BACKGROUND_MODES,
+  CAMERA_FOV,
+  HDR_SAMPLES,
+  NO_MSAA_FROM_DPR,
+  MAX_DRAWING_SIZE,
+} from './viewer/viewer-core.js';
+export {
+  SharedRenderer,
+  acquireSharedRenderer,
+  releaseSharedRenderer,
+  currentSharedRenderer,
+} from './viewer/shared-renderer.js';
+export { RenderScheduler, getRenderScheduler } from './viewer/render-scheduler.js';
+export { createDefaultScene, placeGround, DEFAULT_SCENE, GROUND_SIZE } from './viewer/default-scene.js';
+export { OrbitCamera, ORBIT_DEFAULTS, framingDistance, orbitKeyAction } from './viewer/orbit-camera.js';
+export { SunRig, SUN_SHADOW_DEFAULTS, rotateY } from './viewer/sun-light.js';
+export { loadModel, disposeObject, resourceBase } from './viewer/load-model.js';

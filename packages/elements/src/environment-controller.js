@@ -1,0 +1,234 @@
+import { HdrePmrem, loadEnvironment, panoramaToPmrem, sunLight } from '@hdre/three';
+
+/**
+ * Loads `src` for one viewer and keeps its environment on the GPU: HDRE sources go through
+ * loadEnvironment's onUpdate → HdrePmrem.update → ViewerCore.setEnvironment after every update
+ * (the scene lights up from the first chunks and sharpens as levels arrive: path
+ * 'hdre-prefiltered'); panoramas (.hdr, .exr, UltraHDR) through panoramaToPmrem once complete
+ * (path 'runtime-pmrem'). A new load aborts the previous one; a superseded load reports nothing.
+ *
+ * @typedef {{ format: string, path: 'hdre-prefiltered' | 'runtime-pmrem', faceSize: number,
+ *   levelsLoaded: number[], bytesLoaded: number, prefilterMs: number }} EnvironmentInfo
+ * prefilterMs: GPU time to build the PMREM (copies for HDRE, three's prefilter for panoramas), ms
+ *
+ * @typedef {{
+ *   onProgress(detail: object): void,
+ *   onLoaded(info: EnvironmentInfo): void,
+ *   onError(cause: unknown): void,
+ * }} EnvironmentCallbacks called only for the current load
+ */
+export class EnvironmentController {
+  /**
+   * @param {import('@hdre/three').ViewerCore} core
+   * @param {EnvironmentCallbacks} callbacks
+   */
+  constructor(core, callbacks) {
+    this.core = core;
+    this.callbacks = callbacks;
+    /** @type {AbortController | null} */
+    this.abort = null;
+    this.token = 0;
+    /** @type {any} the last EnvironmentSource of the current src */
+    this.source = null;
+    /** @type {HdrePmrem | null} */
+    this.pmrem = null;
+    /** @type {{ texture: any, background: any, dispose(): void } | null} */
+    this.panorama = null;
+    /** @type {EnvironmentInfo | null} */
+    this.info = null;
+    this.src = '';
+    /** @type {import('./environment-needs.js').EnvironmentNeeds | null} */
+    this.needs = null;
+    /** GPU copies of the previous src, on screen until the new one replaces them. */
+    this.retired = [];
+    /** The src whose `load` was reported (null: none yet). @type {string | null} */
+    this.loadedFor = null;
+  }
+
+  get renderer() {
+    return this.core.shared.renderer;
+  }
+
+  /**
+   * Starts loading `src` for `needs` (aborting any load in flight). `upgrade`: same src, more
+   * needs: the environment on screen stays while the missing parts arrive.
+   * @param {string} src @param {import('./environment-needs.js').EnvironmentNeeds} needs
+   * @param {{ upgrade?: boolean }} [options]
+   * @returns {Promise<void>} settles when this load ends (never rejects)
+   */
+  async load(src, needs, options = {}) {
+    this.abort?.abort();
+    const token = ++this.token;
+    const controller = new AbortController();
+    this.abort = controller;
+    const current = () => token === this.token && !controller.signal.aborted;
+    if (!options.upgrade || src !== this.src) {
+      // The environment on screen stays until the new one's first usable part replaces it.
+      this._retire();
+      this.loadedFor = null;
+    }
+    this.src = src;
+    this.needs = needs;
+    if (!src) {
+      this._clear();
+      return;
+    }
+    const t = { prefilterMs: this.info?.prefilterMs ?? 0 };
+    // The sun (light, shadow map, shadow catcher: more shader programs to compile) joins one frame
+    // after the first lit one, so that the first lit frame waits only for the IBL programs.
+    let sunShown = false;
+    /** @type {Promise<void> | null} */
+    let sunJoined = null;
+    const applyHdre = (source) => {
+      if (!current() || !source.levels?.some((l) => l.faces)) return;
+      const t0 = performance.now();
+      this.pmrem ??= new HdrePmrem(this.renderer, { faceSize: source.faceSize });
+      this.pmrem.update(source, { diffuse: source.sh ? 'sh' : 'level' });
+      const background = needs.background ? this.pmrem.backgroundTexture(source) : null;
+      t.prefilterMs += performance.now() - t0;
+      this.source = source;
+      // Only an extracted sun (removed from the levels) is a light; a kept one already lights
+      // the scene through the levels, and a light would count it twice.
+      const sun = source.sun?.removedFromLevels ? sunLight(source.sun) : null;
+      this.core.setEnvironment({
+        texture: this.pmrem.texture,
+        background,
+        sun: sunShown ? sun : null,
+        path: 'hdre-prefiltered',
+      });
+      if (sun && !sunJoined) {
+        sunJoined = this.core.nextFrameWithEnvironment().then(() => {
+          sunShown = true;
+          if (current() && this.core.env) this.core.setEnvironment({ ...this.core.env, sun });
+        });
+      }
+      this._disposeRetired();
+      this.info = this._info(source, 'hdre-prefiltered', t.prefilterMs);
+    };
+    try {
+      const source = await loadEnvironment(src, {
+        signal: controller.signal,
+        needs,
+        // The loader's own 'done' is held back: a panorama still has its prefilter to run.
+        onProgress: (p) => current() && p.stage !== 'done' && this.callbacks.onProgress(p),
+        onUpdate: (s) => {
+          if (s?.format?.startsWith('hdre')) applyHdre(s);
+        },
+      });
+      if (!current()) return;
+      if (source.format.startsWith('hdre')) {
+        applyHdre(source);
+      } else {
+        this.callbacks.onProgress({
+          stage: 'prefilter',
+          bytesLoaded: source.bytesLoaded,
+          bytesTotal: source.bytesTotal,
+        });
+        const panorama = panoramaToPmrem(this.renderer, source);
+        if (!current()) {
+          panorama.dispose();
+          return;
+        }
+        this.panorama?.dispose();
+        this.panorama = panorama;
+        this.source = source;
+        this.core.setEnvironment({
+          texture: panorama.texture,
+          background: panorama.background,
+          sun: null,
+          path: 'runtime-pmrem',
+        });
+        this._disposeRetired();
+        this.info = this._info(source, 'runtime-pmrem', panorama.prefilterMs);
+      }
+      const info = this.info;
+      this.callbacks.onProgress({ stage: 'done', bytesLoaded: source.bytesLoaded, bytesTotal: source.bytesTotal });
+      if (sunJoined) await sunJoined;
+      await this.core.nextFrameWithEnvironment();
+      // `load` once per src: an upgrade after a finished load (more chunks for a skybox) is silent.
+      if (current() && this.loadedFor !== src) {
+        this.loadedFor = src;
+        this.callbacks.onLoaded(info);
+      }
+    } catch (e) {
+      if (!current() || isAbort(e)) return;
+      this._clear();
+      this.callbacks.onError(e);
+    }
+  }
+
+  /** After a context restore: the GPU copies are rebuilt from the kept CPU data. */
+  rebuild() {
+    if (this.pmrem && this.source) {
+      this.pmrem.rebuild();
+      this.core.setEnvironment({ ...this.core.env, texture: this.pmrem.texture });
+    } else if (this.panorama && this.source) {
+      this.panorama.dispose();
+      this.panorama = panoramaToPmrem(this.renderer, this.source);
+      this.core.setEnvironment({
+        ...this.core.env,
+        texture: this.panorama.texture,
+        background: this.panorama.background,
+      });
+    }
+  }
+
+  /** Cancels the load in flight (nothing is reported for it). */
+  cancel() {
+    this.token++;
+    this.abort?.abort();
+    this.abort = null;
+  }
+
+  dispose() {
+    this.cancel();
+    this._clear();
+  }
+
+  /** Removes the environment from the scene and frees every GPU copy. */
+  _clear() {
+    this.core.setEnvironment(null);
+    this._retire();
+    this._disposeRetired();
+  }
+
+  /** Moves the current GPU copies aside (still on screen) for the next load to replace. */
+  _retire() {
+    if (this.pmrem || this.panorama) this.retired.push({ pmrem: this.pmrem, panorama: this.panorama });
+    this.pmrem = null;
+    this.panorama = null;
+    this.source = null;
+    this.info = null;
+  }
+
+  /** Frees the retired copies (once the scene no longer shows them). */
+  _disposeRetired() {
+    for (const r of this.retired.splice(0)) {
+      r.pmrem?.dispose();
+      r.panorama?.dispose();
+    }
+  }
+
+  /** @returns {EnvironmentInfo} */
+  _info(source, path, prefilterMs) {
+    const hdre = source.format.startsWith('hdre');
+    return Object.freeze({
+      format: source.format,
+      path,
+      faceSize: hdre ? source.faceSize : pmremFaceSize(this.panorama?.texture),
+      levelsLoaded: hdre ? source.levels.flatMap((l, k) => (l.faces ? [k] : [])) : [],
+      bytesLoaded: source.bytesLoaded,
+      prefilterMs,
+    });
+  }
+}
+
+/** Lod-0 face size of a three r187 PMREM texture (its `mipmaps` list one {width, height} per lod). */
+function pmremFaceSize(texture) {
+  return texture?.mipmaps?.[0]?.width ?? texture?.image?.width ?? 0;
+}
+
+/** An AbortSignal's rejection (not an error to report). */
+export function isAbort(e) {
+  return e?.name === 'AbortError';
+}

@@ -1,0 +1,357 @@
+import { HalfFloatType, LinearSRGBColorSpace, PCFShadowMap, PerspectiveCamera, Scene, WebGLRenderTarget } from 'three';
+import { acquireSharedRenderer, releaseSharedRenderer } from './shared-renderer.js';
+import { getRenderScheduler } from './render-scheduler.js';
+import { createDefaultScene, placeGround } from './default-scene.js';
+import { OrbitCamera } from './orbit-camera.js';
+import { SunRig } from './sun-light.js';
+import { loadModel } from './load-model.js';
+import { createToneMapPass } from '../tonemap/tone-map-pass.js';
+import { MAX_EXPOSURE_EV, TONE_MAPPINGS } from '@hdre/core';
+
+/**
+ * What one `<hdre-viewer>` draws, independent of Lit: scene, orbit camera, environment,
+ * background, sun, tone mapping. Rendering: the scene goes into a linear HalfFloat MSAA render
+ * target at the viewer's device-pixel size, then through the tone-map pass (display sRGB out) into
+ * the page's shared WebGL canvas, which is copied into this viewer's 2D canvas in the same task.
+ * Frames are drawn by the page's render scheduler only when visible and dirty or animating.
+ *
+ * @typedef {{ texture: import('three').Texture, background: import('three').Texture | null,
+ *   sun: { direction: ArrayLike<number>, color: ArrayLike<number>, intensity: number } | null,
+ *   path: 'hdre-prefiltered' | 'runtime-pmrem' }} ViewerEnvironment
+ *   texture: an isPMREMTexture cube (scene.environment); background: the skybox texture or null
+ *   (then the skybox reads the PMREM's sharpest lod)
+ */
+
+/**
+ * MSAA samples of the HDR target: 4 (what WebGL2 guarantees, MAX_SAMPLES ≥ 4) below
+ * NO_MSAA_FROM_DPR device pixels per CSS pixel; none from there on, where the pixels are already
+ * small enough for edges to look smooth and MSAA's memory and resolve cost count most.
+ */
+export const HDR_SAMPLES = 4;
+export const NO_MSAA_FROM_DPR = 2;
+/** Largest drawing size per side, device pixels (bounded memory on 4k/high-DPR screens). */
+export const MAX_DRAWING_SIZE = 4096;
+/** Vertical field of view of the camera, degrees (model-viewer's default is 30–45 by framing). */
+export const CAMERA_FOV = 35;
+
+export const BACKGROUND_MODES = Object.freeze(['skybox', 'blur', 'color', 'none']);
+
+export class ViewerCore {
+  /** @param {HTMLCanvasElement} canvas the element's own canvas (2D context) */
+  constructor(canvas) {
+    this.canvas = canvas;
+    this.context = canvas.getContext('2d', { alpha: true });
+    this.shared = acquireSharedRenderer();
+    this.scheduler = getRenderScheduler();
+    this.scene = new Scene();
+    this.camera = new PerspectiveCamera(CAMERA_FOV, 2, 0.1, 100);
+    this.orbit = new OrbitCamera(this.camera, canvas, { onChange: () => this.requestRender() });
+    this.sunRig = new SunRig();
+    this.scene.add(this.sunRig.light, this.sunRig.light.target);
+    this.defaultScene = createDefaultScene();
+    /** @type {{ scene: import('three').Object3D, bounds: import('three').Sphere, box: import('three').Box3, dispose(): void } | null} */
+    this.model = null;
+    this.scene.add(this.defaultScene.group, this.defaultScene.ground);
+    // alphaMask: ptr/exponential key on the scene's pixels only, not a transparent background.
+    this.toneMapPass = createToneMapPass({ alphaMask: true });
+    /** @type {WebGLRenderTarget | null} */
+    this.hdrTarget = null;
+    /** @type {ViewerEnvironment | null} */
+    this.env = null;
+    this.background = { mode: 'skybox', blur: 0.3, color: '#000000' };
+    this.toneMapping = { operator: 'neutral', exposureEV: 0 };
+    this.rotation = 0;
+    this.width = 300;
+    this.height = 150;
+    this.samples = HDR_SAMPLES;
+    this.visible = false;
+    this.dirty = true;
+    this.frame = 0;
+    this.lastTime = -1;
+    this.disposed = false;
+    /** @type {(info: {frame: number, ms: number, hasEnvironment: boolean}) => void} */
+    this.onFrame = () => {};
+    /** @type {() => void} */
+    this.onContextRestored = () => {};
+    /** @type {(error: unknown) => void} */
+    this.onError = () => {};
+    this._modelToken = 0;
+    /** @type {Array<() => void>} */
+    this._envFrameWaiters = [];
+    this._frameBounds(true);
+    /** @type {import('./shared-renderer.js').SharedRendererClient} */
+    this._client = { onContextLost: () => this._contextLost(), onContextRestored: () => this._contextRestored() };
+    this.shared.add(this._client);
+    this.scheduler.add(this);
+  }
+
+  /** @param {ViewerEnvironment | null} env */
+  setEnvironment(env) {
+    this.env = env;
+    this.scene.environment = env?.texture ?? null;
+    this.sunRig.setSun(env?.sun ?? null);
+    this.defaultScene.ground.visible = this.sunRig.light.visible;
+    this._applyBackground();
+    this.requestRender();
+  }
+
+  /** @param {{mode?: string, blur?: number, color?: string}} background */
+  setBackground(background) {
+    const mode = BACKGROUND_MODES.includes(background.mode) ? background.mode : 'skybox';
+    const blur = Number.isFinite(background.blur) ? Math.min(Math.max(background.blur, 0), 1) : 0.3;
+    this.background = { mode, blur, color: background.color || '#000000' };
+    this._applyBackground();
+    this.requestRender();
+  }
+
+  /**
+   * @param {string} operator one of core's TONE_MAPPINGS (others: 'neutral')
+   * @param {number} exposureEV stops, clamped to ±MAX_EXPOSURE_EV
+   */
+  setToneMapping(operator, exposureEV) {
+    const ev = Number.isFinite(exposureEV) ? Math.min(Math.max(exposureEV, -MAX_EXPOSURE_EV), MAX_EXPOSURE_EV) : 0;
+    this.toneMapping = { operator: TONE_MAPPINGS.includes(operator) ? operator : 'neutral', exposureEV: ev };
+    this.requestRender();
+  }
+
+  /** Environment (and sun) rotation about +Y. @param {number} degrees */
+  setRotation(degrees) {
+    this.rotation = Number.isFinite(degrees) ? degrees : 0;
+    const radians = (this.rotation * Math.PI) / 180;
+    // In place: three's material properties keep a reference to scene.environmentRotation.
+    this.scene.environmentRotation.set(0, radians, 0);
+    this.scene.backgroundRotation.set(0, radians, 0);
+    this.sunRig.setRotation(radians);
+    this.requestRender();
+  }
+
+  /**
+   * Shows a glTF/GLB model, or the default spheres for null. A superseded call (a newer setModel,
+   * or `signal` aborted) rejects with the abort reason and changes nothing.
+   * @param {string | null} url @param {{ signal?: AbortSignal }} [options]
+   */
+  async setModel(url, options = {}) {
+    const token = ++this._modelToken;
+    if (!url) {
+      this._showModel(null);
+      return;
+    }
+    const model = await loadModel(url, { signal: options.signal });
+    if (token !== this._modelToken || this.disposed) {
+      model.dispose();
+      throw new DOMException('superseded by a newer model', 'AbortError');
+    }
+    this._showModel(model);
+  }
+
+  /** @param {boolean} enabled */
+  setCameraControls(enabled) {
+    this.orbit.enabled = !!enabled;
+  }
+
+  /** @param {boolean} enabled */
+  setAutoRotate(enabled) {
+    this.orbit.autoRotate = !!enabled;
+    this.requestRender();
+  }
+
+  /** @param {number} cssWidth @param {number} cssHeight @param {number} devicePixelRatio */
+  setSize(cssWidth, cssHeight, devicePixelRatio) {
+    const dpr = devicePixelRatio > 0 ? devicePixelRatio : 1;
+    this.samples = dpr >= NO_MSAA_FROM_DPR ? 0 : HDR_SAMPLES;
+    const w = Math.min(Math.max(Math.round(cssWidth * dpr), 1), MAX_DRAWING_SIZE);
+    const h = Math.min(Math.max(Math.round(cssHeight * dpr), 1), MAX_DRAWING_SIZE);
+    if (w === this.width && h === this.height) return;
+    this.width = w;
+    this.height = h;
+    this._frameBounds(false);
+    this.requestRender();
+  }
+
+  /** @param {boolean} visible on screen (IntersectionObserver) */
+  setVisible(visible) {
+    this.visible = !!visible;
+    if (this.visible) this.scheduler.request();
+  }
+
+  requestRender() {
+    this.dirty = true;
+    if (!this.disposed) this.scheduler.request();
+  }
+
+  // ScheduledViewer (render-scheduler.js)
+  isVisible() {
+    return this.visible && !this.disposed;
+  }
+
+  wantsFrame() {
+    return this.dirty || this.orbit.animating;
+  }
+
+  /** @param {number} now rAF time, ms */
+  renderFrame(now) {
+    const dt = this.lastTime < 0 ? 16 : now - this.lastTime;
+    this.lastTime = now;
+    this.orbit.update(dt, now);
+    this.renderNow();
+  }
+
+  onRenderError(error) {
+    this.onError(error);
+  }
+
+  /** Draws one frame now (synchronously) into the canvas. */
+  renderNow() {
+    if (this.disposed || this.shared.contextLost) return;
+    // Clean first: a frame that throws is not retried every animation frame.
+    this.dirty = false;
+    const t0 = performance.now();
+    const { renderer } = this.shared;
+    const { width: w, height: h } = this;
+    this.shared.prepare(w, h);
+    this._ensureTarget(w, h);
+    renderer.shadowMap.enabled = this.sunRig.light.visible;
+    renderer.shadowMap.type = PCFShadowMap;
+    renderer.setClearColor(0x000000, 0);
+    renderer.setRenderTarget(this.hdrTarget);
+    renderer.clear();
+    renderer.render(this.scene, this.camera);
+    this.toneMapPass.render(renderer, this.hdrTarget, this.toneMapping, null);
+    const under = this.background.mode === 'color' ? this.background.color : null;
+    this.shared.present(this.context, w, h, under);
+    this.frame++;
+    this.onFrame({ frame: this.frame, ms: performance.now() - t0, hasEnvironment: this.env !== null });
+    if (this.env !== null && this._envFrameWaiters.length > 0) {
+      for (const resolve of this._envFrameWaiters.splice(0)) resolve();
+    }
+  }
+
+  /**
+   * Resolves once a frame has been drawn with the environment set now (the element's `load`
+   * condition); resolves at dispose too, so nothing waits for ever.
+   * @returns {Promise<void>}
+   */
+  nextFrameWithEnvironment() {
+    return new Promise((resolve) => {
+      if (this.disposed) return resolve();
+      this._envFrameWaiters.push(resolve);
+      this.requestRender();
+    });
+  }
+
+  /**
+   * PNG (or `mimeType`) of what the canvas shows, redrawn first so it is current.
+   * @param {{ mimeType?: string, quality?: number }} [options]
+   * @returns {Promise<Blob>}
+   */
+  capture(options = {}) {
+    const { mimeType = 'image/png', quality } = options;
+    try {
+      this.renderNow();
+    } catch (e) {
+      return Promise.reject(e);
+    }
+    return new Promise((resolve, reject) => {
+      this.canvas.toBlob(
+        (blob) => (blob ? resolve(blob) : reject(new Error('capture: the canvas gave no image'))),
+        mimeType,
+        quality,
+      );
+    });
+  }
+
+  _contextLost() {
+    this.hdrTarget?.dispose();
+    this.hdrTarget = null;
+  }
+
+  // three re-uploads its own objects lazily; render targets come back empty, so the owner
+  // (onContextRestored) rebuilds the PMREM cubes from its CPU data.
+  _contextRestored() {
+    this.hdrTarget?.dispose();
+    this.hdrTarget = null;
+    this.sunRig.light.shadow.needsUpdate = true;
+    try {
+      this.onContextRestored();
+    } catch (e) {
+      // Inside an event listener: reported, never thrown.
+      this.onError(e);
+    }
+    this.requestRender();
+  }
+
+  dispose() {
+    if (this.disposed) return;
+    this.disposed = true;
+    this._modelToken++;
+    this.scheduler.remove(this);
+    this.shared.delete(this._client);
+    this.orbit.dispose();
+    this.model?.dispose();
+    this.defaultScene.dispose();
+    this.sunRig.dispose();
+    this.toneMapPass.dispose();
+    this.hdrTarget?.dispose();
+    this.hdrTarget = null;
+    for (const resolve of this._envFrameWaiters.splice(0)) resolve();
+    releaseSharedRenderer(this.shared);
+  }
+
+  _ensureTarget(w, h) {
+    const t = this.hdrTarget;
+    if (t && t.width === w && t.height === h && t.samples === this.samples) return;
+    this.hdrTarget?.dispose();
+    this.hdrTarget = new WebGLRenderTarget(w, h, {
+      type: HalfFloatType,
+      samples: this.samples,
+      depthBuffer: true,
+      colorSpace: LinearSRGBColorSpace,
+    });
+  }
+
+  _applyBackground() {
+    const { mode, blur } = this.background;
+    const env = this.env;
+    this.scene.backgroundBlurriness = 0;
+    if (!env || mode === 'none' || mode === 'color') {
+      this.scene.background = null;
+    } else if (mode === 'blur') {
+      this.scene.background = env.texture;
+      this.scene.backgroundBlurriness = blur;
+    } else {
+      this.scene.background = env.background ?? env.texture;
+    }
+  }
+
+  /** @param {{ scene: import('three').Object3D, bounds: import('three').Sphere, box: import('three').Box3, dispose(): void } | null} model */
+  _showModel(model) {
+    if (this.model) {
+      this.scene.remove(this.model.scene);
+      this.model.dispose();
+    }
+    this.model = model;
+    this.defaultScene.group.visible = model === null;
+    if (model) this.scene.add(model.scene);
+    placeGround(this.defaultScene.ground, model ? model.box : this.defaultScene.box);
+    this._frameBounds(true);
+    this.requestRender();
+  }
+
+  /** @param {boolean} reset new content: frame it from the home view; else keep the view, fix the aspect */
+  _frameBounds(reset) {
+    this.camera.aspect = this.width / this.height;
+    const bounds = this.model ? this.model.bounds : this.defaultScene.bounds;
+    this.sunRig.fit(bounds);
+    if (reset) {
+      this.orbit.frame(bounds);
+      return;
+    }
+    const { azimuth, polar } = this.orbit;
+    const ratio = this.orbit.distance / this.orbit.home.distance;
+    this.orbit.frame(bounds);
+    this.orbit.azimuth = azimuth;
+    this.orbit.polar = polar;
+    this.orbit.distance *= ratio;
+    this.orbit.apply();
+  }
+}
