@@ -148,6 +148,44 @@ describe('<hdre-viewer> default scene', () => {
     for (let c = 0; c < 3; c++) expect(brighter[c]).toBeGreaterThan(darker[c] + 20);
   });
 
+  test("three's own operators drawn straight into the canvas match the HDR target + tone-map pass", async () => {
+    // Same formulas both ways (three's inline tonemapping_pars_fragment vs the pass's ports, held
+    // to core's CPU ports within 1/255 by tone-map-pass.test.js); what differs is where the
+    // multisampling happens (the canvas's MSAA vs the HDR target's) and half-float storage of the
+    // scene in the pass path. So: typical pixels agree to 1–2 codes, edges may differ more.
+    for (const op of ['neutral', 'aces', 'agx', 'reinhard', 'linear']) {
+      await setAndDraw({ 'tone-mapping': op });
+      const d = await evaluate(async () => {
+        const viewer = /** @type {any} */ (document.getElementById('viewer'));
+        const canvas = viewer.renderRoot.querySelector('canvas');
+        const grab = () => canvas.getContext('2d').getImageData(0, 0, canvas.width, canvas.height).data;
+        const core = viewer._core;
+        const a = grab();
+        const pathA = core.lastPath;
+        core.forceHdrPass = true;
+        core.renderNow();
+        const b = grab();
+        const pathB = core.lastPath;
+        core.forceHdrPass = false;
+        core.renderNow();
+        const diffs = [];
+        for (let i = 0; i < a.length; i += 4) {
+          diffs.push(Math.max(Math.abs(a[i] - b[i]), Math.abs(a[i + 1] - b[i + 1]), Math.abs(a[i + 2] - b[i + 2])));
+        }
+        let sum = 0;
+        for (let i = 0; i < a.length; i += 4) sum += a[i] + a[i + 1] + a[i + 2];
+        diffs.sort((x, y) => x - y);
+        const mean = diffs.reduce((t, v) => t + v, 0) / diffs.length;
+        return { pathA, pathB, mean, p95: diffs[Math.floor(diffs.length * 0.95)], brightness: sum / (a.length * 0.75) };
+      });
+      expect({ op, pathA: d.pathA, pathB: d.pathB }).toEqual({ op, pathA: 'direct', pathB: 'hdr-pass' });
+      expect(d.brightness, `${op}: a lit picture, not black`).toBeGreaterThan(40);
+      expect(d.mean, op).toBeLessThan(1);
+      expect(d.p95, op).toBeLessThanOrEqual(2);
+    }
+    await setAndDraw({ 'tone-mapping': null });
+  });
+
   test('rotation turns the reflections; toBlob gives a PNG', async () => {
     await setAndDraw({ rotation: '180' });
     const s = await viewerStats();

@@ -149,7 +149,10 @@ describe('loadEnvironment: failures give one error naming the URL', () => {
     expect(error.message).toMatch(
       /^hdre: https:\/\/cdn\.example\/short\.hdre: file ends at byte \d+ inside chunk \d+ \(level \d\)/,
     );
-    expect(fetch.calls).toHaveLength(2);
+    // the header prefix, the short range, and at most the next planned range (already asked for
+    // when the short body ended): nothing after the error
+    expect(fetch.calls.length).toBeGreaterThanOrEqual(2);
+    expect(fetch.calls.length).toBeLessThanOrEqual(3);
   });
 
   it('a CRC mismatch: the core CodecError, with the URL', async () => {

@@ -117,9 +117,12 @@ describe('loadEnvironment: HDRE v4 with range requests', () => {
     const source = await loadEnvironment(`${server.url}big.hdre`, { needs: notLevel0, fetch: f });
     const header = readHdreHeader(files.big);
     const level0 = header.chunks.find((c) => c.kind === 'level' && c.level === 0);
-    // bytes 0 … level 0's offset, each once: the 64 KiB prefix and one range for the rest of levels 1–5
+    // bytes 0 … level 0's offset, each once: the 4 KiB header prefix, the levels ending inside the
+    // first 64 KiB (first light), then the rest of levels 1–5
+    const cut = header.chunks.find((c) => c.kind === 'level' && c.level >= 1 && c.offset + c.length > 65536);
+    expect(cut.offset).toBeGreaterThan(4096);
     expect(server.stats.get('/big.hdre')).toBe(level0.offset);
-    expect(calls).toEqual(['bytes=0-65535', `bytes=65536-${level0.offset - 1}`]);
+    expect(calls).toEqual(['bytes=0-4095', `bytes=4096-${cut.offset - 1}`, `bytes=${cut.offset}-${level0.offset - 1}`]);
     expect(source.bytesLoaded).toBe(level0.offset);
     expect(source.bytesTotal).toBe(level0.offset);
     expect(source.complete).toBe(true);

@@ -11,17 +11,20 @@ import { loadUltraHdr } from './load-ultrahdr.js';
  * bytes, and hands on an EnvironmentSource (the architecture note's plain-object shape, no three
  * types except UltraHDR's texture) — for HDRE v4 progressively and only the levels `needs` asks for.
  *
- * Bytes: a first range request for `prefixBytes` bytes (64 KiB holds the header, SH and the
- * roughest levels of a default 256-face bake, hdre-v4/SPEC.md §8); for HDRE v4 then one range request
- * per run of needed chunks; for every other format the rest of the file in one request. A server
+ * Bytes: a first range request for `prefixBytes` bytes (4 KiB: the preamble, chunk table and
+ * manifest of a bake, and few enough bytes that it never reaches into a level the scene does not
+ * need, whatever the file's size; readHdreHeader asks for more when a manifest is longer); for HDRE
+ * v4 then one range request per run of needed chunks, the run cut once so that the levels ending in
+ * the first 64 KiB (the roughest, enough to light the scene) come first on their own
+ * (load-hdre-progressive.js); for every other format the rest of the file in one request. A server
  * that ignores ranges (200) gives the whole file in that first response, which is then read as it
  * streams in (no second request); the part of it no need asks for is cancelled once the load is done.
  */
 
 /** Defaults of {@link loadEnvironment}. */
 export const LOAD_ENVIRONMENT_DEFAULTS = Object.freeze({
-  /** first request's length: the header, SH and roughest levels of a default 256-face bake */
-  prefixBytes: 65536,
+  /** first request's length: an HDRE v4 header (more is fetched when a manifest is longer) */
+  prefixBytes: 4096,
   /** NaN / ±Inf in decoded pixels: refuse the file, or repair and warn */
   nonFinite: /** @type {'error' | 'repair'} */ ('error'),
 });

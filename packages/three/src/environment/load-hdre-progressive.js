@@ -17,6 +17,12 @@ import { CodecError, decodeHdreChunk, planRanges, readHdreHeader } from '@hdre/c
 const CHANNELS = 4;
 
 /**
+ * Bytes from the start of a file that the first lit frame should need at most (the issue's and
+ * SPEC.md §8's 64 KiB): the levels that end inside it are fetched in their own request.
+ */
+export const FIRST_LIGHT_BYTES = 65536;
+
+/**
  * @param {import('./load-context.js').LoadContext} ctx
  * @param {import('./fetch-bytes.js').RangeFetcher} fetcher
  * @param {import('./arriving-bytes.js').ArrivingBytes} first the body of the request for [0, prefixBytes)
@@ -67,7 +73,11 @@ export async function loadHdreProgressive(ctx, fetcher, first, options) {
   const picked = header.chunks.filter(
     (c) => (c.kind === 'level' && wanted.has(c.level)) || (c.kind === 'background' && wantBackground),
   );
-  const plan = planRanges(header, { levels: [...wanted], background: wantBackground, have: held.length });
+  const plan = splitAtFirstLight(
+    planRanges(header, { levels: [...wanted], background: wantBackground, have: held.length }),
+    header.chunks,
+    FIRST_LIGHT_BYTES,
+  );
   const lastEnd = picked.reduce((end, c) => Math.max(end, c.offset + c.length), held.length);
   ctx.setTotal(fetcher.rangesIgnored() ? lastEnd : held.length + plan.reduce((n, r) => n + r.length, 0));
   source.complete = picked.length === 0;
@@ -108,6 +118,36 @@ export async function loadHdreProgressive(ctx, fetcher, first, options) {
     await ctx.yield();
   }
   return source;
+}
+
+/**
+ * Splits the first range that runs past `budget` (bytes from the start of the file) at the last
+ * chunk boundary inside the budget, so that the roughest levels — enough to light the scene — come
+ * in a response of their own and are drawn before the finer levels' bytes are even asked for.
+ * @param {{offset: number, length: number, chunks: number[]}[]} plan planRanges' ranges
+ * @param {{index: number, offset: number, length: number}[]} chunks the header's chunk table
+ * @param {number} budget
+ */
+export function splitAtFirstLight(plan, chunks, budget) {
+  const out = [];
+  let split = false;
+  for (const r of plan) {
+    const end = r.offset + r.length;
+    if (split || end <= budget || r.offset >= budget) {
+      out.push(r);
+      continue;
+    }
+    split = true;
+    const cut = r.chunks.findIndex((i) => chunks[i].offset + chunks[i].length > budget);
+    if (cut <= 0) {
+      out.push(r);
+      continue;
+    }
+    const at = chunks[r.chunks[cut]].offset;
+    out.push({ offset: r.offset, length: at - r.offset, chunks: r.chunks.slice(0, cut) });
+    out.push({ offset: at, length: end - at, chunks: r.chunks.slice(cut) });
+  }
+  return out;
 }
 
 /**

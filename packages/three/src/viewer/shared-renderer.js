@@ -25,11 +25,13 @@ export class SharedRenderer {
     this.canvas = document.createElement('canvas');
     this.canvas.width = 1;
     this.canvas.height = 1;
-    // Antialiasing is done in the viewer's MSAA HalfFloat target; the canvas only takes the
-    // tone-mapped result. alpha: background="none" needs a transparent result.
+    // antialias: the direct path (viewer-core.js: three's own tone mappings) renders the scene
+    // straight into this canvas, so its drawing buffer is multisampled; the HDR-pass path
+    // antialiases in the viewer's MSAA HalfFloat target instead. alpha: background="none" needs
+    // a transparent result.
     this.renderer = new WebGLRenderer({
       canvas: this.canvas,
-      antialias: false,
+      antialias: true,
       alpha: true,
       premultipliedAlpha: true,
       powerPreference: 'high-performance',

@@ -1,4 +1,18 @@
-import { HalfFloatType, LinearSRGBColorSpace, PCFShadowMap, PerspectiveCamera, Scene, WebGLRenderTarget } from 'three';
+import {
+  ACESFilmicToneMapping,
+  AgXToneMapping,
+  HalfFloatType,
+  LinearSRGBColorSpace,
+  LinearToneMapping,
+  NeutralToneMapping,
+  NoToneMapping,
+  PCFShadowMap,
+  PerspectiveCamera,
+  ReinhardToneMapping,
+  SRGBColorSpace,
+  Scene,
+  WebGLRenderTarget,
+} from 'three';
 import { acquireSharedRenderer, releaseSharedRenderer } from './shared-renderer.js';
 import { getRenderScheduler } from './render-scheduler.js';
 import { createDefaultScene, placeGround } from './default-scene.js';
@@ -10,9 +24,11 @@ import { MAX_EXPOSURE_EV, TONE_MAPPINGS } from '@hdre/core';
 
 /**
  * What one `<hdre-viewer>` draws, independent of Lit: scene, orbit camera, environment,
- * background, sun, tone mapping. Rendering: the scene goes into a linear HalfFloat MSAA render
- * target at the viewer's device-pixel size, then through the tone-map pass (display sRGB out) into
- * the page's shared WebGL canvas, which is copied into this viewer's 2D canvas in the same task.
+ * background, sun, tone mapping. Rendering, into the page's shared WebGL canvas, which is then
+ * copied into this viewer's 2D canvas in the same task: for three's own operators
+ * (DIRECT_TONE_MAPPINGS) the scene is drawn straight into the canvas with three's tone mapping;
+ * for the others it goes into a linear HalfFloat MSAA render target at the viewer's device-pixel
+ * size, then through the tone-map pass (display sRGB out).
  * Frames are drawn by the page's render scheduler only when visible and dirty or animating.
  *
  * @typedef {{ texture: import('three').Texture, background: import('three').Texture | null,
@@ -35,6 +51,24 @@ export const MAX_DRAWING_SIZE = 4096;
 export const CAMERA_FOV = 35;
 
 export const BACKGROUND_MODES = Object.freeze(['skybox', 'blur', 'color', 'none']);
+
+/**
+ * Operators three applies itself at the end of every material's shader when rendering to the
+ * canvas (tonemapping_pars_fragment; core's CPU ports of them in packages/core/src/tonemap/ are
+ * the same formulas): for these the scene is drawn straight into the shared canvas, without the
+ * HDR target and the tone-map pass — the frame costs what a plain three.js page's does. `none`
+ * is drawn as three's LinearToneMapping (exposure, then clamp: core's `none`), because three's
+ * NoToneMapping would ignore the exposure. ptr, exponential and atmos key on the frame's
+ * log-average luminance or are not in three: they take the HDR target and the pass.
+ */
+export const DIRECT_TONE_MAPPINGS = Object.freeze({
+  neutral: NeutralToneMapping,
+  aces: ACESFilmicToneMapping,
+  agx: AgXToneMapping,
+  reinhard: ReinhardToneMapping,
+  linear: LinearToneMapping,
+  none: LinearToneMapping,
+});
 
 export class ViewerCore {
   /** @param {HTMLCanvasElement} canvas the element's own canvas (2D context) */
@@ -64,6 +98,10 @@ export class ViewerCore {
     this.width = 300;
     this.height = 150;
     this.samples = HDR_SAMPLES;
+    /** true: every operator takes the HDR target and the tone-map pass (tests compare the paths) */
+    this.forceHdrPass = false;
+    /** @type {'direct' | 'hdr-pass' | null} how the last frame was drawn */
+    this.lastPath = null;
     this.visible = false;
     this.dirty = true;
     this.frame = 0;
@@ -209,14 +247,27 @@ export class ViewerCore {
     const { renderer } = this.shared;
     const { width: w, height: h } = this;
     this.shared.prepare(w, h);
-    this._ensureTarget(w, h);
     renderer.shadowMap.enabled = this.sunRig.light.visible;
     renderer.shadowMap.type = PCFShadowMap;
     renderer.setClearColor(0x000000, 0);
-    renderer.setRenderTarget(this.hdrTarget);
-    renderer.clear();
-    renderer.render(this.scene, this.camera);
-    this.toneMapPass.render(renderer, this.hdrTarget, this.toneMapping, null);
+    const direct = this.forceHdrPass ? undefined : DIRECT_TONE_MAPPINGS[this.toneMapping.operator];
+    if (direct !== undefined) {
+      renderer.setRenderTarget(null);
+      renderer.toneMapping = direct;
+      renderer.toneMappingExposure = 2 ** this.toneMapping.exposureEV;
+      renderer.outputColorSpace = SRGBColorSpace;
+      renderer.clear();
+      renderer.render(this.scene, this.camera);
+      this.lastPath = 'direct';
+    } else {
+      this._ensureTarget(w, h);
+      renderer.toneMapping = NoToneMapping;
+      renderer.setRenderTarget(this.hdrTarget);
+      renderer.clear();
+      renderer.render(this.scene, this.camera);
+      this.toneMapPass.render(renderer, this.hdrTarget, this.toneMapping, null);
+      this.lastPath = 'hdr-pass';
+    }
     const under = this.background.mode === 'color' ? this.background.color : null;
     this.shared.present(this.context, w, h, under);
     this.frame++;
