@@ -7,6 +7,7 @@ export default defineConfig({
     root: new URL('..', import.meta.url).pathname,
     include: ['tests/browser/**/*.test.js'],
     environment: 'node',
+    globalSetup: ['tests/browser/global-setup.js'],
     testTimeout: 120_000,
     hookTimeout: 120_000,
     fileParallelism: false,

@@ -1,6 +1,8 @@
 // Runs every tests/bench/*.bench.js in turn, each in its own Node process (so one benchmark's
 // memory and JIT state do not colour the next), passing the command-line arguments through.
 // Exits non-zero if any benchmark fails.
+// viewer.bench.js (npm run bench:viewer) is picked up like the others: it builds the elements
+// bundle itself and needs Chromium (tests/helpers/browser.js).
 
 import { spawnSync } from 'node:child_process';
 import { readdirSync } from 'node:fs';
