@@ -76,6 +76,13 @@ async function main() {
     { key: 'a', label: '(a) HDRE v4 256, <hdre-viewer>', page: ELEMENT_PAGE, src: f['bench.hdre'], background: 'none' },
     { key: 'a-sky', label: '(a) HDRE v4 256, skybox', page: ELEMENT_PAGE, src: f['bench.hdre'], background: 'skybox' },
     {
+      key: 'a-kept',
+      label: '(a) HDRE v4 256, sun kept in the levels (no light)',
+      page: ELEMENT_PAGE,
+      src: f['bench-sun-kept.hdre'],
+      background: 'none',
+    },
+    {
       key: 'b',
       label: '(b) legacy HDRE 256, <hdre-viewer>',
       page: ELEMENT_PAGE,
@@ -288,8 +295,14 @@ function checkTargets(r) {
     },
     {
       verdict: verdict(a.frameMs <= frameLimit),
-      line: `(a) steady frame ${fmtMs(a.frameMs)} ≤ (c) ${fmtMs(c.frameMs)} × ${1 + FRAME_NOISE.relative} + ${FRAME_NOISE.ms} ms noise = ${fmtMs(frameLimit)}`,
+      line: `(a) steady frame ${fmtMs(a.frameMs)} ≤ (c) ${fmtMs(c.frameMs)} × ${1 + FRAME_NOISE.relative} + ${FRAME_NOISE.ms} ms noise = ${fmtMs(frameLimit)} — (a) draws more than (c): its extracted sun is a directional light with shadows`,
     },
+    ok(r['a-kept'])
+      ? {
+          verdict: verdict(r['a-kept'].frameMs <= frameLimit),
+          line: `(a) with the sun kept in the levels (lit like (c): IBL only) steady frame ${fmtMs(r['a-kept'].frameMs)} ≤ ${fmtMs(frameLimit)}`,
+        }
+      : { verdict: 'UNKNOWN', line: '(a) with the sun kept: the row failed' },
   ];
 }
 

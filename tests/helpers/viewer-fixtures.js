@@ -124,7 +124,18 @@ async function generate(bench) {
   put('not-an-env.png', encodePngRgb8(8, 8, checkerRgb8(8)));
   put('model.glb', boxGlb());
 
-  if (bench) await small(upsample2x(panorama), 'bench', BENCH_FACE);
+  if (bench) {
+    const big = upsample2x(panorama);
+    await small(big, 'bench', BENCH_FACE);
+    // The same bake with the sun left in the levels (no light, no shadows): lit exactly like a
+    // runtime PMREM of the panorama, for the like-for-like steady-frame row of bench:viewer.
+    const hdr = encodeHdr(big);
+    await cached('bench-sun-kept.hdre', [hdr, `v4 keep ${BENCH_FACE}`], async () => {
+      const input = { path: `${FIXTURE_HDRI}.hdr`, format: 'hdr', bytes: hdr };
+      const options = { size: BENCH_FACE, workers: 2, sun: 'keep', date: new Date('2026-01-01T00:00:00Z') };
+      return (await bakeEnvironment(input, options)).bytes;
+    });
+  }
   await closePrefilterWorkers();
   writeFileSync(VIEWER_FIXTURE_DIR + 'cache.json', JSON.stringify(cache, null, 2));
   return {

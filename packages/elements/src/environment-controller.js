@@ -83,7 +83,10 @@ export class EnvironmentController {
       if (!current() || !source.levels?.some((l) => l.faces)) return;
       const t0 = performance.now();
       this.pmrem ??= new HdrePmrem(this.renderer, { faceSize: source.faceSize });
-      this.pmrem.update(source, { diffuse: source.sh ? 'sh' : 'level' });
+      // 'auto': the SH light diffuse surfaces until the roughest level arrives, then that level
+      // (the GGX lobe at roughness 1 is the cosine lobe; measured never worse than the SH, and
+      // 5–6× closer to the reference when a sun is left in the levels: tests/browser/hdre-pmrem).
+      this.pmrem.update(source, { diffuse: 'auto' });
       const background = needs.background ? this.pmrem.backgroundTexture(source) : null;
       t.prefilterMs += performance.now() - t0;
       this.source = source;
