@@ -76,6 +76,14 @@ async function main() {
     { key: 'a', label: '(a) HDRE v4 256, <hdre-viewer>', page: ELEMENT_PAGE, src: f['bench.hdre'], background: 'none' },
     { key: 'a-sky', label: '(a) HDRE v4 256, skybox', page: ELEMENT_PAGE, src: f['bench.hdre'], background: 'skybox' },
     {
+      key: 'a-noshadow',
+      label: '(a) HDRE v4 256, shadow-intensity="0" (sun light, no shadows)',
+      page: ELEMENT_PAGE,
+      src: f['bench.hdre'],
+      background: 'none',
+      attributes: { 'shadow-intensity': '0' },
+    },
+    {
       key: 'a-kept',
       label: '(a) HDRE v4 256, sun kept in the levels (no light)',
       page: ELEMENT_PAGE,
@@ -254,6 +262,7 @@ async function runCase(session, c, shot = null) {
         src: c.src,
         kind: c.kind,
         background: c.background,
+        attributes: c.attributes ?? {},
         frames: FRAMES,
       }),
       CASE_TIMEOUT_MS,
@@ -303,6 +312,12 @@ function checkTargets(r) {
           line: `(a) with the sun kept in the levels (lit like (c): IBL only) steady frame ${fmtMs(r['a-kept'].frameMs)} ≤ ${fmtMs(frameLimit)}`,
         }
       : { verdict: 'UNKNOWN', line: '(a) with the sun kept: the row failed' },
+    ok(r['a-noshadow'])
+      ? {
+          verdict: verdict(r['a-noshadow'].frameMs <= frameLimit),
+          line: `(a) with shadow-intensity="0" (the sun still a light, no shadow map or ground) steady frame ${fmtMs(r['a-noshadow'].frameMs)} ≤ ${fmtMs(frameLimit)}`,
+        }
+      : { verdict: 'UNKNOWN', line: '(a) with shadow-intensity="0": the row failed' },
   ];
 }
 

@@ -292,6 +292,33 @@ describe('<hdre-viewer> loading and accessibility', () => {
     // E⊥ = L·π·sin²(ρ) = 2e4 · π · sin²(0.02) = 25.13 (max channel), within the sun's float rounding.
     expect(light).toMatchObject({ visible: true, castShadow: true, ground: true });
     expect(light.intensity).toBeCloseTo(25.13, 1);
+    // shadow-intensity: the ground's shadow darkens in proportion; 0 turns shadows off, the light stays.
+    const groundPixels = async () => {
+      const s = await viewerStats();
+      return s.mean.slice(0, 3).reduce((a, b) => a + b, 0);
+    };
+    const withShadow = await groundPixels();
+    await setAndDraw({ 'shadow-intensity': '0' });
+    await shot('sun-no-shadows');
+    const off = await evaluate(() => {
+      const core = /** @type {any} */ (document.getElementById('viewer'))._core;
+      return {
+        visible: core.sunRig.light.visible,
+        castShadow: core.sunRig.light.castShadow,
+        ground: core.defaultScene.ground.visible,
+        shadowMap: core.shared.renderer.shadowMap.enabled,
+      };
+    });
+    expect(off).toEqual({ visible: true, castShadow: false, ground: false, shadowMap: false });
+    // Without the shadows' darkening the picture is brighter overall.
+    expect(await groundPixels()).toBeGreaterThan(withShadow + 1);
+    await setAndDraw({ 'shadow-intensity': '0.5' });
+    expect(
+      await evaluate(
+        () => /** @type {any} */ (document.getElementById('viewer'))._core.defaultScene.ground.material.opacity,
+      ),
+    ).toBeCloseTo(0.225, 6);
+    await setAndDraw({ 'shadow-intensity': null });
     const glb = await evaluate(() => /** @type {any} */ (window).makeGlb());
     await evaluate((url) => document.getElementById('viewer').setAttribute('model', url), glb);
     await page.waitForFunction(() => /** @type {any} */ (document.getElementById('viewer'))._core.model !== null);

@@ -16,6 +16,7 @@ export const HDRE_VIEWER_DEFAULTS = Object.freeze({
   toneMapping: 'neutral',
   exposure: 0,
   rotation: 0,
+  shadowIntensity: 1,
 });
 
 /**
@@ -39,6 +40,7 @@ export class HdreViewer extends LitElement {
     model: { type: String, reflect: true },
     cameraControls: { type: Boolean, reflect: true, attribute: 'camera-controls' },
     autoRotate: { type: Boolean, reflect: true, attribute: 'auto-rotate' },
+    shadowIntensity: { type: Number, reflect: true, attribute: 'shadow-intensity' },
     alt: { type: String, reflect: true },
   };
 
@@ -77,6 +79,7 @@ export class HdreViewer extends LitElement {
     this.toneMapping = HDRE_VIEWER_DEFAULTS.toneMapping;
     this.exposure = HDRE_VIEWER_DEFAULTS.exposure;
     this.rotation = HDRE_VIEWER_DEFAULTS.rotation;
+    this.shadowIntensity = HDRE_VIEWER_DEFAULTS.shadowIntensity;
     /** @type {string | undefined} */
     this.model = undefined;
     this.cameraControls = false;
@@ -168,6 +171,10 @@ export class HdreViewer extends LitElement {
     if (changed.has('rotation')) core.setRotation(Number(this.rotation) || 0);
     if (changed.has('cameraControls')) core.setCameraControls(this.cameraControls);
     if (changed.has('autoRotate')) core.setAutoRotate(this.autoRotating);
+    if (changed.has('shadowIntensity')) {
+      const v = this.shadowIntensity ?? HDRE_VIEWER_DEFAULTS.shadowIntensity;
+      core.setShadowIntensity(Number.isFinite(Number(v)) ? Number(v) : HDRE_VIEWER_DEFAULTS.shadowIntensity);
+    }
     if (changed.has('model')) this._loadModel();
     if (changed.has('src')) this._loadSrc();
     else if (changed.has('background')) this._maybeUpgrade();

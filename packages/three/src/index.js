@@ -25,9 +25,11 @@ export {
   ViewerCore,
   BACKGROUND_MODES,
   CAMERA_FOV,
+  DIRECT_TONE_MAPPINGS,
   HDR_SAMPLES,
   NO_MSAA_FROM_DPR,
   MAX_DRAWING_SIZE,
+  SHADOW_OPACITY,
 } from './viewer/viewer-core.js';
 export {
   SharedRenderer,

@@ -61,6 +61,7 @@ export function createDefaultScene() {
   const box = new Box3().setFromObject(group);
   const bounds = box.getBoundingSphere(new Sphere());
 
+  // Opacity: set by ViewerCore (SHADOW_OPACITY × shadow-intensity).
   const groundMaterial = new ShadowMaterial({ opacity: 0.45 });
   const groundGeometry = new PlaneGeometry(1, 1);
   const ground = new Mesh(groundGeometry, groundMaterial);

@@ -52,6 +52,9 @@ export const CAMERA_FOV = 35;
 
 export const BACKGROUND_MODES = Object.freeze(['skybox', 'blur', 'color', 'none']);
 
+/** Opacity of the shadow-catching ground's shadows at shadow-intensity 1. */
+export const SHADOW_OPACITY = 0.45;
+
 /**
  * Operators three applies itself at the end of every material's shader when rendering to the
  * canvas (tonemapping_pars_fragment; core's CPU ports of them in packages/core/src/tonemap/ are
@@ -93,6 +96,7 @@ export class ViewerCore {
     /** @type {ViewerEnvironment | null} */
     this.env = null;
     this.background = { mode: 'skybox', blur: 0.3, color: '#000000' };
+    this.shadowIntensity = 1;
     this.toneMapping = { operator: 'neutral', exposureEV: 0 };
     this.rotation = 0;
     this.width = 300;
@@ -128,9 +132,31 @@ export class ViewerCore {
     this.env = env;
     this.scene.environment = env?.texture ?? null;
     this.sunRig.setSun(env?.sun ?? null);
-    this.defaultScene.ground.visible = this.sunRig.light.visible;
+    this._applyShadows();
     this._applyBackground();
     this.requestRender();
+  }
+
+  /**
+   * How dark the sun's shadows are, 0…1 (model-viewer's `shadow-intensity`): 0 turns the shadow
+   * map and the shadow-catching ground off — the sun still lights the scene — which is the cheaper
+   * frame (bench:viewer measures both); 1 (the default) is SHADOW_OPACITY on the ground.
+   * @param {number} intensity
+   */
+  setShadowIntensity(intensity) {
+    this.shadowIntensity = Number.isFinite(intensity) ? Math.min(Math.max(intensity, 0), 1) : 1;
+    this._applyShadows();
+    this.requestRender();
+  }
+
+  _applyShadows() {
+    const on = this.sunRig.light.visible && this.shadowIntensity > 0;
+    // castShadow changes the programs (NUM_DIR_LIGHT_SHADOWS): three compiles each variant once.
+    this.sunRig.light.castShadow = on;
+    if (on) this.sunRig.light.shadow.needsUpdate = true;
+    const ground = this.defaultScene.ground;
+    ground.visible = on;
+    /** @type {import('three').ShadowMaterial} */ (ground.material).opacity = SHADOW_OPACITY * this.shadowIntensity;
   }
 
   /** @param {{mode?: string, blur?: number, color?: string}} background */
@@ -247,7 +273,7 @@ export class ViewerCore {
     const { renderer } = this.shared;
     const { width: w, height: h } = this;
     this.shared.prepare(w, h);
-    renderer.shadowMap.enabled = this.sunRig.light.visible;
+    renderer.shadowMap.enabled = this.sunRig.light.castShadow && this.sunRig.light.visible;
     renderer.shadowMap.type = PCFShadowMap;
     renderer.setClearColor(0x000000, 0);
     const direct = this.forceHdrPass ? undefined : DIRECT_TONE_MAPPINGS[this.toneMapping.operator];
