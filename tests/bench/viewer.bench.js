@@ -44,8 +44,11 @@ const FIRST_LIT_RATIO = 0.25;
 const FIRST_LIT_BYTES = 64 * 1024;
 const COMPLETE_RATIO = 0.5;
 /**
- * Noise allowance of the steady-frame comparison: 10 % of (c)'s median plus 1 ms (rAF intervals
- * are quantised to the compositor's ≈16.7 ms ticks and vary by ±1 ms between runs here).
+ * Noise allowance of the steady-frame comparison: 10 % of (c)'s median plus 1 ms. The comparison
+ * is on frame work — one frame drawn with the GPU waited for, median over FRAMES frames — since
+ * the frame interval (also printed) is quantised to the compositor's ≈16.7 ms ticks: one tick more
+ * or less is noise of ±8 ms that a real difference cannot be told from. Frame work on SwiftShader
+ * varies by about ±10 % between runs of the same case here.
  */
 const FRAME_NOISE = { relative: 0.1, ms: 1 };
 
@@ -190,6 +193,7 @@ async function main() {
         bytesComplete: med('bytesComplete'),
         requestedFirstLit: med('requestedFirstLit'),
         frameMs: med('frameMs'),
+        frameWorkMs: med('frameWorkMs'),
         prefilterMs: med('prefilterMs'),
         path: runs[c.key][0].path,
         renderer: runs[c.key][0].renderer,
@@ -218,16 +222,16 @@ async function main() {
       `640×480 CSS px, DPR 1, median of ${RUNS} rounds (a fresh page per case and round); load average at start ${startLoad}, at end ${loadavg()[0].toFixed(1)}\n`,
     );
     console.log(
-      '| case | path | first lit | bytes arrived before | bytes requested before | complete | bytes at complete | prefilter | frame |',
+      '| case | path | first lit | bytes arrived before | bytes requested before | complete | bytes at complete | prefilter | frame work | frame interval |',
     );
-    console.log('| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |');
+    console.log('| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |');
     for (const r of Object.values(results)) {
       if (r.skipped || r.failed) {
-        console.log(`| ${r.label} | ${r.skipped ? `skipped: ${r.skipped}` : `FAILED: ${r.failed}`} | | | | | | | |`);
+        console.log(`| ${r.label} | ${r.skipped ? `skipped: ${r.skipped}` : `FAILED: ${r.failed}`} | | | | | | | | |`);
         continue;
       }
       console.log(
-        `| ${r.label} | ${r.path} | ${fmtMs(r.firstLitMs)} | ${fmtBytes(r.bytesFirstLit)} | ${fmtBytes(r.requestedFirstLit)} | ${fmtMs(r.completeMs)} | ${fmtBytes(r.bytesComplete)} | ${fmtMs(r.prefilterMs)} | ${fmtMs(r.frameMs)} |`,
+        `| ${r.label} | ${r.path} | ${fmtMs(r.firstLitMs)} | ${fmtBytes(r.bytesFirstLit)} | ${fmtBytes(r.requestedFirstLit)} | ${fmtMs(r.completeMs)} | ${fmtBytes(r.bytesComplete)} | ${fmtMs(r.prefilterMs)} | ${fmtMs(r.frameWorkMs)} | ${fmtMs(r.frameMs)} |`,
       );
     }
     console.log('\nTargets (issue 5):');
@@ -283,7 +287,7 @@ function checkTargets(r) {
   const ok = (x) => x && !x.skipped && !x.failed;
   if (!ok(a) || !ok(c)) return [{ verdict: 'UNKNOWN', line: 'cases (a) and (c) are needed for the targets' }];
   const verdict = (pass) => (pass ? 'MEETS ' : 'MISSES');
-  const frameLimit = c.frameMs * (1 + FRAME_NOISE.relative) + FRAME_NOISE.ms;
+  const frameLimit = c.frameWorkMs * (1 + FRAME_NOISE.relative) + FRAME_NOISE.ms;
   return [
     {
       verdict: verdict(a.firstLitMs <= FIRST_LIT_RATIO * c.firstLitMs),
@@ -303,21 +307,20 @@ function checkTargets(r) {
       line: `(a) complete ${fmtMs(a.completeMs)} ≤ ${COMPLETE_RATIO} × (c) ${fmtMs(c.completeMs)} = ${fmtMs(COMPLETE_RATIO * c.completeMs)} (ratio ${(a.completeMs / c.completeMs).toFixed(3)})`,
     },
     {
-      verdict: verdict(a.frameMs <= frameLimit),
-      line: `(a) steady frame ${fmtMs(a.frameMs)} ≤ (c) ${fmtMs(c.frameMs)} × ${1 + FRAME_NOISE.relative} + ${FRAME_NOISE.ms} ms noise = ${fmtMs(frameLimit)} — (a) draws more than (c): its extracted sun is a directional light with shadows`,
+      verdict: verdict(a.frameWorkMs <= frameLimit),
+      line: `(a) steady frame work ${fmtMs(a.frameWorkMs)} ≤ (c) ${fmtMs(c.frameWorkMs)} × ${1 + FRAME_NOISE.relative} + ${FRAME_NOISE.ms} ms noise = ${fmtMs(frameLimit)} — (a) draws more than (c): its extracted sun is a directional light with shadows (compositor frame interval: (a) ${fmtMs(a.frameMs)}, (c) ${fmtMs(c.frameMs)})`,
     },
-    ok(r['a-kept'])
-      ? {
-          verdict: verdict(r['a-kept'].frameMs <= frameLimit),
-          line: `(a) with the sun kept in the levels (lit like (c): IBL only) steady frame ${fmtMs(r['a-kept'].frameMs)} ≤ ${fmtMs(frameLimit)}`,
-        }
-      : { verdict: 'UNKNOWN', line: '(a) with the sun kept: the row failed' },
-    ok(r['a-noshadow'])
-      ? {
-          verdict: verdict(r['a-noshadow'].frameMs <= frameLimit),
-          line: `(a) with shadow-intensity="0" (the sun still a light, no shadow map or ground) steady frame ${fmtMs(r['a-noshadow'].frameMs)} ≤ ${fmtMs(frameLimit)}`,
-        }
-      : { verdict: 'UNKNOWN', line: '(a) with shadow-intensity="0": the row failed' },
+    ...[
+      ['a-noshadow', 'with shadow-intensity="0" (the sun still a light, no shadow map or ground)'],
+      ['a-kept', 'with the sun kept in the levels (lit like (c): IBL only)'],
+    ].map(([key, what]) =>
+      ok(r[key])
+        ? {
+            verdict: verdict(r[key].frameWorkMs <= frameLimit),
+            line: `(a) ${what} steady frame work ${fmtMs(r[key].frameWorkMs)} ≤ ${fmtMs(frameLimit)} (interval ${fmtMs(r[key].frameMs)})`,
+          }
+        : { verdict: 'UNKNOWN', line: `(a) ${what}: the row failed` },
+    ),
   ];
 }
 

@@ -65,6 +65,24 @@ window.medianFrameInterval = (frames = 60, draw) =>
   });
 
 /**
+ * Median wall time of `work()` over `frames` animation frames, ms: one frame's rendering with the
+ * GPU waited for (work ends with a 1-pixel read), so it measures what a frame costs rather than
+ * how many compositor ticks (≈16.7 ms each) it spans.
+ */
+window.medianFrameWork = (frames = 60, work) =>
+  new Promise((resolve) => {
+    const ms = [];
+    const tick = () => {
+      const t = performance.now();
+      work();
+      ms.push(performance.now() - t);
+      if (ms.length >= frames) resolve(ms.sort((a, b) => a - b)[ms.length >> 1]);
+      else requestAnimationFrame(tick);
+    };
+    requestAnimationFrame(tick);
+  });
+
+/**
  * Bytes of response bodies for `url` (every request, ranges included) that had ended by `time`
  * (performance.now() clock), from Resource Timing encodedBodySize (HTTP headers not counted).
  */
