@@ -1,6 +1,7 @@
 export { CodecError } from './errors.js';
 export * from './image/float-image.js';
 export * from './image/non-finite.js';
+export * from './image/rgba-texels.js';
 export * from './cube/cube-face.js';
 export * from './cube/cube-map.js';
 export * from './color/half.js';

@@ -171,10 +171,8 @@ export class HdreViewer extends LitElement {
     if (changed.has('rotation')) core.setRotation(Number(this.rotation) || 0);
     if (changed.has('cameraControls')) core.setCameraControls(this.cameraControls);
     if (changed.has('autoRotate')) core.setAutoRotate(this.autoRotating);
-    if (changed.has('shadowIntensity')) {
-      const v = this.shadowIntensity ?? HDRE_VIEWER_DEFAULTS.shadowIntensity;
-      core.setShadowIntensity(Number.isFinite(Number(v)) ? Number(v) : HDRE_VIEWER_DEFAULTS.shadowIntensity);
-    }
+    // ViewerCore clamps to 0…1 and takes a non-number as the default, 1.
+    if (changed.has('shadowIntensity')) core.setShadowIntensity(Number(this.shadowIntensity ?? 1));
     if (changed.has('model')) this._loadModel();
     if (changed.has('src')) this._loadSrc();
     else if (changed.has('background')) this._maybeUpgrade();

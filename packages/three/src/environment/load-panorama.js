@@ -1,4 +1,4 @@
-import { decodeHdr } from '@hdre/core';
+import { decodeHdr, toRgbaTexels } from '@hdre/core';
 import { decodeExr } from '../exr/decode-exr.js';
 
 /**
@@ -43,17 +43,5 @@ export function loadPanorama(format, bytes, options) {
  */
 export function toRgba(image) {
   const { width, height, channels, data } = image;
-  if (channels === 4) return { width, height, channels: 4, data };
-  if (channels !== 1 && channels !== 3) throw new RangeError(`toRgba: channels must be 1, 3 or 4, got ${channels}`);
-  const n = width * height;
-  const out = new Float32Array(n * 4);
-  for (let p = 0; p < n; p++) {
-    const s = p * channels;
-    const d = p * 4;
-    out[d] = data[s];
-    out[d + 1] = data[channels === 1 ? s : s + 1];
-    out[d + 2] = data[channels === 1 ? s : s + 2];
-    out[d + 3] = 1;
-  }
-  return { width, height, channels: 4, data: out };
+  return { width, height, channels: 4, data: toRgbaTexels(data, channels) };
 }

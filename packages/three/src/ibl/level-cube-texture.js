@@ -7,7 +7,7 @@ import {
   LinearSRGBColorSpace,
   RGBAFormat,
 } from 'three';
-import { floatsToHalves } from '@hdre/core';
+import { floatsToHalves, toRgbaTexels } from '@hdre/core';
 
 /**
  * HDRE EnvironmentSource levels (core CubeMap faces: six Float32Arrays, RGBA or RGB, GL face order,
@@ -30,7 +30,7 @@ export function levelCubeTexture(renderer, size, faces) {
   checkFaces(faces, size, 'level');
   const float = renderer.extensions.has('OES_texture_float_linear');
   const images = faces.map((face) => {
-    const rgba = toRgba(face, size);
+    const rgba = toRgbaTexels(face, face.length / (size * size));
     const data = float ? rgba : floatsToHalves(rgba, new Uint16Array(rgba.length), { saturate: true });
     return new DataTexture(data, size, size, RGBAFormat, float ? FloatType : HalfFloatType);
   });
@@ -72,18 +72,4 @@ export function checkFaces(faces, size, what) {
       throw new TypeError(`HdrePmrem: ${what}.faces[${f}] must be a Float32Array of ${size}×${size} RGBA (or RGB)`);
     }
   });
-}
-
-/** RGB or RGBA texels as RGBA (alpha 1 added for RGB). @param {Float32Array} face @param {number} size */
-function toRgba(face, size) {
-  const n = size * size;
-  if (face.length === 4 * n) return face;
-  const out = new Float32Array(4 * n);
-  for (let p = 0; p < n; p++) {
-    out[4 * p] = face[3 * p];
-    out[4 * p + 1] = face[3 * p + 1];
-    out[4 * p + 2] = face[3 * p + 2];
-    out[4 * p + 3] = 1;
-  }
-  return out;
 }

@@ -29,6 +29,7 @@ import {
   prefilterLevelRows,
   prefilterResult,
   texelSolidAngle,
+  toRgbaTexels,
 } from '@hdre/core';
 import {
   BRIGHT_PER_ROW,
@@ -352,7 +353,9 @@ function sampleTexture(level, sourceSize, mipCount) {
 /** A chain of CubeMaps (buildCubeMips) as one RGBA32F cube texture, mip m = GL level m. */
 function chainTexture(mips) {
   const faces = (mip) =>
-    mip.faces.map((face) => new DataTexture(rgba(face, mip.channels), mip.size, mip.size, RGBAFormat, FloatType));
+    mip.faces.map(
+      (face) => new DataTexture(toRgbaTexels(face, mip.channels), mip.size, mip.size, RGBAFormat, FloatType),
+    );
   const texture = new CubeTexture(faces(mips[0]));
   texture.mipmaps = mips.slice(1).map((mip) => ({ image: faces(mip) }));
   texture.format = RGBAFormat;
@@ -385,7 +388,7 @@ function texelTable(S) {
 function valueTable(mip) {
   const S2 = mip.size * mip.size;
   const data = new Float32Array(6 * S2 * 4);
-  mip.faces.forEach((face, f) => data.set(rgba(face, mip.channels), 4 * f * S2));
+  mip.faces.forEach((face, f) => data.set(toRgbaTexels(face, mip.channels), 4 * f * S2));
   return dataTexture(data, mip.size, 6 * mip.size);
 }
 
@@ -427,20 +430,6 @@ function dataTexture(data, width, height) {
   texture.flipY = false;
   texture.needsUpdate = true;
   return texture;
-}
-
-/** 3- or 4-channel values as RGBA (alpha 1 for 3 channels). */
-function rgba(values, C) {
-  if (C === 4) return values;
-  const texels = values.length / 3;
-  const out = new Float32Array(4 * texels);
-  for (let p = 0; p < texels; p++) {
-    out[4 * p] = values[3 * p];
-    out[4 * p + 1] = values[3 * p + 1];
-    out[4 * p + 2] = values[3 * p + 2];
-    out[4 * p + 3] = 1;
-  }
-  return out;
 }
 
 /** An RGBA read-back of an M × M face (row 0 = t = 0) into a face of C channels. */
