@@ -157,9 +157,8 @@ describe('<hdre-viewer> default scene', () => {
       await setAndDraw({ 'tone-mapping': op });
       const d = await evaluate(async () => {
         const viewer = /** @type {any} */ (document.getElementById('viewer'));
-        const canvas = viewer.renderRoot.querySelector('canvas');
-        const grab = () => canvas.getContext('2d').getImageData(0, 0, canvas.width, canvas.height).data;
         const core = viewer._core;
+        const grab = () => core.readPixels().data;
         const a = grab();
         const pathA = core.lastPath;
         core.forceHdrPass = true;
@@ -226,19 +225,19 @@ describe('<hdre-viewer> loading and accessibility', () => {
 
   test('focusable canvas with role img and a label; alt overrides; keyboard orbit with camera-controls', async () => {
     const a11y = await evaluate(() => {
-      const c = document.getElementById('viewer').renderRoot.querySelector('canvas');
+      const c = document.getElementById('viewer').renderRoot.querySelector('canvas[part=canvas]');
       return { tabIndex: c.tabIndex, role: c.getAttribute('role'), label: c.getAttribute('aria-label') };
     });
     expect(a11y.tabIndex).toBe(0);
     expect(a11y.role).toBe('img');
     expect(a11y.label).toMatch(/spheres.*lit by the environment/);
     await setAndDraw({ alt: 'Chrome and plastic spheres' });
-    expect(await evaluate(() => document.getElementById('viewer').renderRoot.querySelector('canvas').ariaLabel)).toBe(
-      'Chrome and plastic spheres',
-    );
+    expect(
+      await evaluate(() => document.getElementById('viewer').renderRoot.querySelector('canvas[part=canvas]').ariaLabel),
+    ).toBe('Chrome and plastic spheres');
     await setAndDraw({ 'camera-controls': '' });
     const before = await viewerStats();
-    await page.locator('#viewer canvas').focus();
+    await page.locator('#viewer canvas[part=canvas]').focus();
     for (let k = 0; k < 9; k++) await page.keyboard.press('ArrowLeft');
     await setAndDraw({});
     const after = await viewerStats();
@@ -286,11 +285,14 @@ describe('<hdre-viewer> loading and accessibility', () => {
         visible: l.visible,
         castShadow: l.castShadow,
         intensity: l.intensity,
-        ground: core.defaultScene.ground.visible,
+        ground: core.groundShadow.group.visible,
+        bakes: core.groundShadow.bakes,
       };
     });
     // E⊥ = L·π·sin²(ρ) = 2e4 · π · sin²(0.02) = 25.13 (max channel), within the sun's float rounding.
-    expect(light).toMatchObject({ visible: true, castShadow: true, ground: true });
+    // The spheres' shadow on the ground is baked: frames do no shadow lookups (castShadow off).
+    expect(light).toMatchObject({ visible: true, castShadow: false, ground: true });
+    expect(light.bakes).toBeGreaterThanOrEqual(1);
     expect(light.intensity).toBeCloseTo(25.13, 1);
     // shadow-intensity: the ground's shadow darkens in proportion; 0 turns shadows off, the light stays.
     const groundPixels = async () => {
@@ -305,7 +307,7 @@ describe('<hdre-viewer> loading and accessibility', () => {
       return {
         visible: core.sunRig.light.visible,
         castShadow: core.sunRig.light.castShadow,
-        ground: core.defaultScene.ground.visible,
+        ground: core.groundShadow.group.visible,
         shadowMap: core.shared.renderer.shadowMap.enabled,
       };
     });
@@ -314,11 +316,52 @@ describe('<hdre-viewer> loading and accessibility', () => {
     expect(await groundPixels()).toBeGreaterThan(withShadow + 1);
     await setAndDraw({ 'shadow-intensity': '0.5' });
     expect(
-      await evaluate(
-        () => /** @type {any} */ (document.getElementById('viewer'))._core.defaultScene.ground.material.opacity,
-      ),
+      await evaluate(() => /** @type {any} */ (document.getElementById('viewer'))._core.groundShadow.opacity),
     ).toBeCloseTo(0.225, 6);
     await setAndDraw({ 'shadow-intensity': null });
+    // The baked ground against the reference, three's ShadowMaterial drawn live in the frame: the
+    // bake stores the shadow's alpha in 8 bits and resamples it bilinearly from 512² texels, so
+    // pixels agree to a code or two, more only along the shadows' edges.
+    const bakeVsLive = await evaluate(() => {
+      const core = /** @type {any} */ (document.getElementById('viewer'))._core;
+      const baked = core.readPixels().data;
+      core.setLiveGroundShadow(true);
+      const live = core.readPixels().data;
+      const liveCast = core.sunRig.light.castShadow;
+      core.setLiveGroundShadow(false);
+      core.renderNow();
+      const diffs = [];
+      for (let i = 0; i < baked.length; i += 4) {
+        let d = 0;
+        for (let c = 0; c < 3; c++) d = Math.max(d, Math.abs(baked[i + c] - live[i + c]));
+        diffs.push(d);
+      }
+      diffs.sort((x, y) => x - y);
+      const bakes = core.groundShadow.bakes;
+      // Orbiting does not bake again; turning the environment (and its sun) does.
+      core.orbit.orbit(0.3, 0, 1);
+      core.renderNow();
+      const afterOrbit = core.groundShadow.bakes;
+      core.setRotation(30);
+      core.renderNow();
+      const afterRotation = core.groundShadow.bakes;
+      core.setRotation(0);
+      core.orbit.orbit(-0.3, 0, 1);
+      return {
+        liveCast,
+        mean: diffs.reduce((t, v) => t + v, 0) / diffs.length,
+        p99: diffs[Math.floor(diffs.length * 0.99)],
+        max: diffs.at(-1),
+        bakes,
+        afterOrbit,
+        afterRotation,
+      };
+    });
+    expect(bakeVsLive.liveCast).toBe(true);
+    expect(bakeVsLive.mean).toBeLessThan(0.5);
+    expect(bakeVsLive.p99).toBeLessThanOrEqual(3);
+    expect(bakeVsLive.afterOrbit).toBe(bakeVsLive.bakes);
+    expect(bakeVsLive.afterRotation).toBe(bakeVsLive.bakes + 1);
     const glb = await evaluate(() => /** @type {any} */ (window).makeGlb());
     await evaluate((url) => document.getElementById('viewer').setAttribute('model', url), glb);
     await page.waitForFunction(() => /** @type {any} */ (document.getElementById('viewer'))._core.model !== null);
@@ -326,9 +369,15 @@ describe('<hdre-viewer> loading and accessibility', () => {
     await shot('model-glb');
     const s = await evaluate(() => {
       const core = /** @type {any} */ (document.getElementById('viewer'))._core;
-      return { spheres: core.defaultScene.group.visible, radius: core.model.bounds.radius };
+      return {
+        spheres: core.defaultScene.group.visible,
+        radius: core.model.bounds.radius,
+        castShadow: core.sunRig.light.castShadow,
+      };
     });
     expect(s.spheres).toBe(false);
+    // A model's parts shadow each other: its frames look the shadow map up.
+    expect(s.castShadow).toBe(true);
     expect(s.radius).toBeGreaterThan(1);
     await setAndDraw({ model: null });
     expect(await evaluate(() => /** @type {any} */ (document.getElementById('viewer'))._core.model)).toBe(null);
@@ -412,6 +461,63 @@ describe('<hdre-viewer> loading and accessibility', () => {
       return { same, refs, after: first._core.shared.refs };
     });
     expect(shared).toEqual({ same: true, refs: 2, after: 1 });
+  });
+
+  test('one viewer shows the shared canvas itself; with two, each copies; the page looks the same', async () => {
+    // What the page shows (a screenshot of the element), decoded in the page: RGBA rows top-down.
+    const screenPixels = async () => {
+      const png = (await page.locator('#viewer').screenshot()).toString('base64');
+      return evaluate(async (b64) => {
+        const bitmap = await createImageBitmap(await (await fetch(`data:image/png;base64,${b64}`)).blob());
+        const ctx = new OffscreenCanvas(bitmap.width, bitmap.height).getContext('2d');
+        ctx.drawImage(bitmap, 0, 0);
+        return Array.from(ctx.getImageData(0, 0, bitmap.width, bitmap.height).data);
+      }, png);
+    };
+    const mode = () =>
+      evaluate(() => {
+        const core = /** @type {any} */ (document.getElementById('viewer'))._core;
+        const canvas = core.shared.canvas;
+        return {
+          direct: core.presentsDirectly,
+          inStage: canvas.parentNode === document.getElementById('viewer').renderRoot.querySelector('.stage'),
+          connected: canvas.isConnected,
+        };
+      });
+    // background="color": in direct mode the colour is the shared canvas's CSS background.
+    await setAndDraw({ background: 'color', 'background-color': '#336699' });
+    expect(await mode()).toEqual({ direct: true, inStage: true, connected: true });
+    const direct = await screenPixels();
+    await evaluate(async () => {
+      const second = document.createElement('hdre-viewer');
+      second.id = 'second';
+      document.body.append(second);
+      await second.updateComplete;
+    });
+    await setAndDraw({});
+    expect(await mode()).toEqual({ direct: false, inStage: false, connected: false });
+    const copied = await screenPixels();
+    await evaluate(() => {
+      document.getElementById('second').remove();
+      return new Promise((r) => setTimeout(r, 0));
+    });
+    await setAndDraw({});
+    expect(await mode()).toEqual({ direct: true, inStage: true, connected: true });
+    const back = await screenPixels();
+    await setAndDraw({ background: null, 'background-color': null });
+
+    expect(copied.length).toBe(direct.length);
+    const meanDiff = (x, y) => x.reduce((t, v, i) => t + Math.abs(v - y[i]), 0) / x.length;
+    expect(meanDiff(direct, copied)).toBeLessThan(0.5);
+    expect(meanDiff(direct, back)).toBeLessThan(0.5);
+    // Near the top-left corner (inside the focus ring the keyboard test left) is background: the
+    // colour as given, in both presentations. The element is 256 px wide.
+    const at = 4 * (8 * 256 + 8);
+    for (const px of [direct, copied]) {
+      expect(Math.abs(px[at] - 0x33) + Math.abs(px[at + 1] - 0x66) + Math.abs(px[at + 2] - 0x99)).toBeLessThanOrEqual(
+        3,
+      );
+    }
     // The only console errors: the 404s of the broken-src test.
     expect(errors.filter((e) => !/status of 404/.test(e))).toEqual([]);
   });

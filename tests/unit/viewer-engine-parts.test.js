@@ -1,5 +1,5 @@
 import { describe, expect, test } from 'vitest';
-import { PerspectiveCamera, Sphere, Vector3 } from 'three';
+import { Box3, PerspectiveCamera, Sphere, Vector3 } from 'three';
 import {
   ORBIT_DEFAULTS,
   OrbitCamera,
@@ -9,10 +9,12 @@ import {
 import { RenderScheduler } from '../../packages/three/src/viewer/render-scheduler.js';
 import { SunRig, rotateY } from '../../packages/three/src/viewer/sun-light.js';
 import { resourceBase } from '../../packages/three/src/viewer/load-model.js';
+import { GroundShadow, shadowFootprint } from '../../packages/three/src/viewer/ground-shadow.js';
 import { needsForBackground, needsMore } from '../../packages/elements/src/environment-needs.js';
 
 // The pure parts of <hdre-viewer>'s engine: framing, keyboard orbit, the render scheduler's
-// "no work when idle or hidden" rule, the sun's rotation, the fetch needs of each background mode.
+// "no work when idle or hidden" rule, the sun's rotation, where the ground's shadow can fall, the
+// fetch needs of each background mode.
 
 describe('framingDistance', () => {
   test('r = R / sin(fov/2) on the narrower axis', () => {
@@ -213,6 +215,58 @@ describe('sun light', () => {
     rig.setSun(null);
     expect(rig.light.visible).toBe(false);
     rig.dispose();
+  });
+});
+
+describe('ground shadow footprint', () => {
+  const ground = { minX: -10, maxX: 10, minZ: -10, maxZ: 10 };
+  // A 2 × 2 × 2 box standing on the ground (y = 0…2) at the origin.
+  const box = new Box3(new Vector3(-1, 0, -1), new Vector3(1, 2, 1));
+  test('a sun overhead: the box’s own footprint plus the margin', () => {
+    expect(shadowFootprint(box, { x: 0, y: 1, z: 0 }, 0, ground, 0.1)).toEqual({
+      minX: -1.1,
+      maxX: 1.1,
+      minZ: -1.1,
+      maxZ: 1.1,
+    });
+  });
+  test('a sun 45° up towards +x: the top casts 2 units towards −x', () => {
+    const s = Math.SQRT1_2;
+    const r = shadowFootprint(box, { x: s, y: s, z: 0 }, 0, ground, 0);
+    expect(r.minX).toBeCloseTo(-3, 12);
+    expect(r.maxX).toBeCloseTo(1, 12);
+    expect([r.minZ, r.maxZ]).toEqual([-1, 1]);
+  });
+  test('cut to the ground; a low sun takes all of it; a shadow off the ground is none', () => {
+    const low = { x: 0.999, y: Math.sqrt(1 - 0.999 ** 2), z: 0 };
+    expect(shadowFootprint(box, low, 0, ground, 0)).toEqual(ground);
+    const long = { x: 0.5, y: Math.sqrt(0.75), z: 0 };
+    // The top casts 2·0.5/0.866 = 1.155 towards −x: inside the ground.
+    expect(shadowFootprint(box, long, 0, ground, 0).minX).toBeCloseTo(-1 - 2 / Math.sqrt(3), 12);
+    const narrow = { minX: -1.5, maxX: 1.5, minZ: -1.5, maxZ: 1.5 };
+    expect(shadowFootprint(box, long, 0, narrow, 0).minX).toBe(-1.5);
+    const away = new Box3(new Vector3(20, 0, 20), new Vector3(22, 2, 22));
+    expect(shadowFootprint(away, { x: 0, y: 1, z: 0 }, 0, ground, 0)).toBe(null);
+    // The sun below the horizon (NaN or negative y) is the whole ground, never NaN bounds.
+    expect(shadowFootprint(box, { x: 0, y: Number.NaN, z: 0 }, 0, ground, 0)).toEqual(ground);
+  });
+  test('GroundShadow: the ground 4 R wide under the box; bakes only when visible and stale', () => {
+    const g = new GroundShadow();
+    g.place(box);
+    const r = Math.sqrt(3);
+    expect(g.ground.maxX - g.ground.minX).toBeCloseTo(4 * r, 12);
+    expect(g.y).toBeCloseTo(-1e-3 * r, 12);
+    const light = { shadow: { needsUpdate: false } };
+    expect(g.needsBake(/** @type {any} */ (light))).toBe(false); // not visible
+    g.setVisible(true);
+    expect(g.needsBake(/** @type {any} */ (light))).toBe(true); // never baked
+    g.baked = true;
+    expect(g.needsBake(/** @type {any} */ (light))).toBe(false);
+    light.shadow.needsUpdate = true;
+    expect(g.needsBake(/** @type {any} */ (light))).toBe(true);
+    g.setLive(true);
+    expect(g.needsBake(/** @type {any} */ (light))).toBe(false); // live: nothing to bake
+    g.dispose();
   });
 });
 

@@ -55,7 +55,16 @@ export class HdreViewer extends LitElement {
     :host([hidden]) {
       display: none;
     }
-    canvas {
+    /* The stage shows the engine's shared WebGL canvas (under the 2D canvas) while this is the
+       page's only viewer; the 2D canvas on top takes focus and pointer, and shows copied frames
+       when several viewers share the context. */
+    .stage {
+      position: relative;
+      width: 100%;
+      height: 100%;
+    }
+    canvas[part='canvas'] {
+      position: relative;
       display: block;
       width: 100%;
       height: 100%;
@@ -134,7 +143,9 @@ export class HdreViewer extends LitElement {
   }
 
   render() {
-    return html`<canvas part="canvas" tabindex="0" role="img" aria-label=${this._label()}></canvas>`;
+    return html`<div class="stage">
+      <canvas part="canvas" tabindex="0" role="img" aria-label=${this._label()}></canvas>
+    </div>`;
   }
 
   connectedCallback() {
@@ -183,8 +194,9 @@ export class HdreViewer extends LitElement {
   /** @param {boolean} reapply a reconnect: apply every attribute again (no update is coming) */
   _start(reapply) {
     if (this._core) return;
-    const canvas = this.renderRoot.querySelector('canvas');
-    const core = new ViewerCore(canvas);
+    const canvas = /** @type {HTMLCanvasElement} */ (this.renderRoot.querySelector('canvas[part="canvas"]'));
+    const host = /** @type {HTMLElement} */ (this.renderRoot.querySelector('.stage'));
+    const core = new ViewerCore(canvas, { host });
     this._core = core;
     core.onError = (cause) => this._fire('error', { cause, src: this.src });
     this._env = new EnvironmentController(core, {

@@ -38,7 +38,8 @@ export {
   currentSharedRenderer,
 } from './viewer/shared-renderer.js';
 export { RenderScheduler, getRenderScheduler } from './viewer/render-scheduler.js';
-export { createDefaultScene, placeGround, DEFAULT_SCENE, GROUND_SIZE } from './viewer/default-scene.js';
+export { createDefaultScene, DEFAULT_SCENE } from './viewer/default-scene.js';
+export { GroundShadow, GROUND_BAKE_LAYER, GROUND_BAKE_SIZE, GROUND_SIZE } from './viewer/ground-shadow.js';
 export { OrbitCamera, ORBIT_DEFAULTS, framingDistance, orbitKeyAction } from './viewer/orbit-camera.js';
 export { SunRig, SUN_SHADOW_DEFAULTS, rotateY } from './viewer/sun-light.js';
 export { loadModel, disposeObject, resourceBase } from './viewer/load-model.js';

@@ -1,4 +1,4 @@
-import { Box3, Group, Mesh, MeshStandardMaterial, PlaneGeometry, ShadowMaterial, SphereGeometry, Sphere } from 'three';
+import { Box3, Group, Mesh, MeshStandardMaterial, SphereGeometry, Sphere } from 'three';
 
 /**
  * The scene shown without a `model`: a material chart under the environment. Two rows of five
@@ -7,8 +7,8 @@ import { Box3, Group, Mesh, MeshStandardMaterial, PlaneGeometry, ShadowMaterial,
  * (metalness 1, white base colour: pure specular), the bottom row dielectric (metalness 0,
  * mid-grey base colour 0.5 linear); below them a larger chrome ball (metalness 1, roughness 0) and
  * a diffuse ball (white, roughness 1, metalness 0). World units: metres-ish, +Y up, the chart faces
- * +Z (the camera's default side). A ground plane (not in `group`: the viewer keeps it for models
- * too) only catches shadows (ShadowMaterial) and is shown only when a sun light is present.
+ * +Z (the camera's default side). The ground that catches the sun's shadow is the viewer's, for
+ * models too (ground-shadow.js).
  */
 export const DEFAULT_SCENE = Object.freeze({
   roughness: Object.freeze([0, 0.25, 0.5, 0.75, 1]),
@@ -21,7 +21,7 @@ export const DEFAULT_SCENE = Object.freeze({
 });
 
 /**
- * @returns {{ group: Group, ground: Mesh, bounds: Sphere, box: Box3, dispose(): void }}
+ * @returns {{ group: Group, bounds: Sphere, box: Box3, dispose(): void }}
  *   bounds/box: of the spheres (without the ground), world space
  */
 export function createDefaultScene() {
@@ -61,44 +61,14 @@ export function createDefaultScene() {
   const box = new Box3().setFromObject(group);
   const bounds = box.getBoundingSphere(new Sphere());
 
-  // Opacity: set by ViewerCore (SHADOW_OPACITY × shadow-intensity).
-  const groundMaterial = new ShadowMaterial({ opacity: 0.45 });
-  const groundGeometry = new PlaneGeometry(1, 1);
-  const ground = new Mesh(groundGeometry, groundMaterial);
-  ground.rotation.x = -Math.PI / 2;
-  ground.receiveShadow = true;
-  ground.visible = false;
-  ground.name = 'shadow catcher';
-  placeGround(ground, box);
-
   return {
     group,
-    ground,
     bounds,
     box,
     dispose() {
       small.dispose();
       large.dispose();
-      groundGeometry.dispose();
-      groundMaterial.dispose();
       for (const m of materials) m.dispose();
     },
   };
 }
-
-/**
- * Puts the shadow catcher just under a world-space box, centred on it, GROUND_SIZE bounding radii
- * wide. Every fragment of it is shaded (a transparent ShadowMaterial with PCF taps), so it is kept
- * small: 4 R (±2 R around the centre). A point h above the ground casts its shadow h / tan(elevation)
- * away, so for the default chart (the top row ≈ 1.1 R above the ground) shadows fit for suns above
- * ~30°; lower suns' shadows are cut at the edge.
- * @param {Mesh} ground @param {Box3} box
- */
-export function placeGround(ground, box) {
-  const bounds = box.getBoundingSphere(new Sphere());
-  ground.position.set(bounds.center.x, box.min.y - 1e-3 * bounds.radius, bounds.center.z);
-  ground.scale.setScalar(bounds.radius * GROUND_SIZE);
-}
-
-/** Side of the shadow catcher, in bounding radii (placeGround). */
-export const GROUND_SIZE = 4;

@@ -42,6 +42,10 @@ export class SunRig {
     shadow.blurSamples = SUN_SHADOW_DEFAULTS.blurSamples;
     shadow.normalBias = SUN_SHADOW_DEFAULTS.normalBias;
     shadow.bias = SUN_SHADOW_DEFAULTS.bias;
+    // Every layer: three's shadow pass uses the rendering camera's layers unless the shadow
+    // camera has some beyond layer 0, and the ground's bake camera sees only its own layer
+    // (ground-shadow.js); the casters are on layer 0.
+    shadow.camera.layers.enableAll();
     // The shadow map depends on the sun and the content, not on the camera: redrawn only when
     // those change (_place sets needsUpdate), not at every orbit or auto-rotate frame.
     shadow.autoUpdate = false;

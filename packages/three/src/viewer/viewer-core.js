@@ -15,7 +15,8 @@ import {
 } from 'three';
 import { acquireSharedRenderer, releaseSharedRenderer } from './shared-renderer.js';
 import { getRenderScheduler } from './render-scheduler.js';
-import { createDefaultScene, placeGround } from './default-scene.js';
+import { createDefaultScene } from './default-scene.js';
+import { GroundShadow } from './ground-shadow.js';
 import { OrbitCamera } from './orbit-camera.js';
 import { SunRig } from './sun-light.js';
 import { loadModel } from './load-model.js';
@@ -24,8 +25,9 @@ import { MAX_EXPOSURE_EV, TONE_MAPPINGS } from '@hdre/core';
 
 /**
  * What one `<hdre-viewer>` draws, independent of Lit: scene, orbit camera, environment,
- * background, sun, tone mapping. Rendering, into the page's shared WebGL canvas, which is then
- * copied into this viewer's 2D canvas in the same task: for three's own operators
+ * background, sun, tone mapping. Rendering, into the page's shared WebGL canvas, which is shown
+ * in the viewer's host while it is the page's only viewer, and otherwise copied into this
+ * viewer's 2D canvas in the same task (shared-renderer.js): for three's own operators
  * (DIRECT_TONE_MAPPINGS) the scene is drawn straight into the canvas with three's tone mapping;
  * for the others it goes into a linear HalfFloat MSAA render target at the viewer's device-pixel
  * size, then through the tone-map pass (display sRGB out).
@@ -74,8 +76,14 @@ export const DIRECT_TONE_MAPPINGS = Object.freeze({
 });
 
 export class ViewerCore {
-  /** @param {HTMLCanvasElement} canvas the element's own canvas (2D context) */
-  constructor(canvas) {
+  /**
+   * @param {HTMLCanvasElement} canvas the element's own canvas (2D context): it takes the pointer,
+   *   the focus and the label, and shows the frames when they are copied
+   * @param {{ host?: HTMLElement | null }} [options] host: an element holding `canvas`, over which
+   *   the shared WebGL canvas is shown (under `canvas`) while this is the page's only viewer;
+   *   without one, frames are always copied
+   */
+  constructor(canvas, options = {}) {
     this.canvas = canvas;
     this.context = canvas.getContext('2d', { alpha: true });
     this.shared = acquireSharedRenderer();
@@ -88,7 +96,9 @@ export class ViewerCore {
     this.defaultScene = createDefaultScene();
     /** @type {{ scene: import('three').Object3D, bounds: import('three').Sphere, box: import('three').Box3, dispose(): void } | null} */
     this.model = null;
-    this.scene.add(this.defaultScene.group, this.defaultScene.ground);
+    this.groundShadow = new GroundShadow();
+    this.groundShadow.place(this.defaultScene.box);
+    this.scene.add(this.defaultScene.group, this.groundShadow.group);
     // alphaMask: ptr/exponential key on the scene's pixels only, not a transparent background.
     this.toneMapPass = createToneMapPass({ alphaMask: true });
     /** @type {WebGLRenderTarget | null} */
@@ -122,7 +132,12 @@ export class ViewerCore {
     this._envFrameWaiters = [];
     this._frameBounds(true);
     /** @type {import('./shared-renderer.js').SharedRendererClient} */
-    this._client = { onContextLost: () => this._contextLost(), onContextRestored: () => this._contextRestored() };
+    this._client = {
+      host: options.host ?? null,
+      onContextLost: () => this._contextLost(),
+      onContextRestored: () => this._contextRestored(),
+      onPresentModeChange: (direct) => this._presentModeChanged(direct),
+    };
     this.shared.add(this._client);
     this.scheduler.add(this);
   }
@@ -149,14 +164,35 @@ export class ViewerCore {
     this.requestRender();
   }
 
+  /**
+   * Whether frames look the shadow map up themselves: for a model (its parts shadow each other)
+   * or a live ground (the bake's reference); the default spheres only shadow the ground, which is
+   * baked (ground-shadow.js).
+   * @param {boolean} on shadows at all
+   */
+  _liveShadows(on) {
+    return on && (this.model !== null || this.groundShadow.live);
+  }
+
   _applyShadows() {
     const on = this.sunRig.light.visible && this.shadowIntensity > 0;
     // castShadow changes the programs (NUM_DIR_LIGHT_SHADOWS): three compiles each variant once.
-    this.sunRig.light.castShadow = on;
-    if (on) this.sunRig.light.shadow.needsUpdate = true;
-    const ground = this.defaultScene.ground;
-    ground.visible = on;
-    /** @type {import('three').ShadowMaterial} */ (ground.material).opacity = SHADOW_OPACITY * this.shadowIntensity;
+    this.sunRig.light.castShadow = this._liveShadows(on);
+    // Turned on: the shadow map may never have been drawn (a change of opacity alone needs no redraw).
+    if (on && !this.groundShadow.group.visible) this.sunRig.light.shadow.needsUpdate = true;
+    this.groundShadow.setVisible(on);
+    this.groundShadow.setOpacity(SHADOW_OPACITY * this.shadowIntensity);
+  }
+
+  /**
+   * true: the ground's shadow is drawn live every frame (three's ShadowMaterial), not baked — the
+   * reference the bake is compared with (tests, bench:viewer).
+   * @param {boolean} live
+   */
+  setLiveGroundShadow(live) {
+    this.groundShadow.setLive(!!live);
+    this._applyShadows();
+    this.requestRender();
   }
 
   /** @param {{mode?: string, blur?: number, color?: string}} background */
@@ -272,9 +308,12 @@ export class ViewerCore {
     const t0 = performance.now();
     const { renderer } = this.shared;
     const { width: w, height: h } = this;
-    this.shared.prepare(w, h);
-    renderer.shadowMap.enabled = this.sunRig.light.castShadow && this.sunRig.light.visible;
+    const shownDirectly = this.presentsDirectly;
+    const light = this.sunRig.light;
     renderer.shadowMap.type = PCFShadowMap;
+    if (this.groundShadow.needsBake(light)) this.groundShadow.bake(renderer, this.scene, light);
+    this.shared.prepare(w, h, shownDirectly);
+    renderer.shadowMap.enabled = light.castShadow && light.visible;
     renderer.setClearColor(0x000000, 0);
     const direct = this.forceHdrPass ? undefined : DIRECT_TONE_MAPPINGS[this.toneMapping.operator];
     if (direct !== undefined) {
@@ -294,8 +333,8 @@ export class ViewerCore {
       this.toneMapPass.render(renderer, this.hdrTarget, this.toneMapping, null);
       this.lastPath = 'hdr-pass';
     }
-    const under = this.background.mode === 'color' ? this.background.color : null;
-    this.shared.present(this.context, w, h, under);
+    if (shownDirectly) this.shared.presentDirect(this._underColor());
+    else this.shared.present(this.context, w, h, this._underColor());
     this.frame++;
     this.onFrame({ frame: this.frame, ms: performance.now() - t0, hasEnvironment: this.env !== null });
     if (this.env !== null && this._envFrameWaiters.length > 0) {
@@ -316,25 +355,78 @@ export class ViewerCore {
     });
   }
 
+  /** Whether frames are shown by the shared canvas itself (the page's only viewer), not copied. */
+  get presentsDirectly() {
+    return this.shared.isDirect(this._client);
+  }
+
   /**
-   * PNG (or `mimeType`) of what the canvas shows, redrawn first so it is current.
+   * What the viewer shows, drawn now: RGBA bytes, rows top-down, alpha not premultiplied (as a 2D
+   * canvas's getImageData gives them), the background colour under the frame. Either
+   * presentation gives the same pixels (tests and captures read this, never the page).
+   * @returns {ImageData}
+   */
+  readPixels() {
+    return this._snapshot().getContext('2d').getImageData(0, 0, this.width, this.height);
+  }
+
+  /**
+   * PNG (or `mimeType`) of what the viewer shows, redrawn first so it is current.
    * @param {{ mimeType?: string, quality?: number }} [options]
    * @returns {Promise<Blob>}
    */
   capture(options = {}) {
     const { mimeType = 'image/png', quality } = options;
+    /** @type {HTMLCanvasElement} */
+    let snapshot;
     try {
-      this.renderNow();
+      snapshot = this._snapshot();
     } catch (e) {
       return Promise.reject(e);
     }
     return new Promise((resolve, reject) => {
-      this.canvas.toBlob(
+      snapshot.toBlob(
         (blob) => (blob ? resolve(blob) : reject(new Error('capture: the canvas gave no image'))),
         mimeType,
         quality,
       );
     });
+  }
+
+  /** A frame drawn now and copied into a new 2D canvas (same task: the drawing buffer is valid). */
+  _snapshot() {
+    this.renderNow();
+    const canvas = document.createElement('canvas');
+    const context = /** @type {CanvasRenderingContext2D} */ (canvas.getContext('2d', { willReadFrequently: true }));
+    this.shared.copyTo(context, this.width, this.height, this._underColor());
+    return canvas;
+  }
+
+  /** background="color" is drawn under the frame as given (not tone-mapped). */
+  _underColor() {
+    return this.background.mode === 'color' ? this.background.color : null;
+  }
+
+  /**
+   * Became (or stopped being) the page's only viewer. Entering direct: the 2D canvas on top gives
+   * up its pixels (a 0 × 0 buffer; its CSS box still takes focus and pointer), so the shared one
+   * shows through and the compositor has no second layer to blend each frame; present() sizes it
+   * again when frames are copied. Either way the drawing buffer was resized or is shared now, so a
+   * visible viewer redraws at once rather than showing a blank frame until the next animation frame.
+   * @param {boolean} direct
+   */
+  _presentModeChanged(direct) {
+    if (direct) {
+      this.canvas.width = 0;
+      this.canvas.height = 0;
+    }
+    this.dirty = true;
+    if (!this.visible || this.disposed) return;
+    try {
+      this.renderNow();
+    } catch (e) {
+      this.onError(e);
+    }
   }
 
   _contextLost() {
@@ -348,6 +440,7 @@ export class ViewerCore {
     this.hdrTarget?.dispose();
     this.hdrTarget = null;
     this.sunRig.light.shadow.needsUpdate = true;
+    this.groundShadow.invalidate();
     try {
       this.onContextRestored();
     } catch (e) {
@@ -366,6 +459,7 @@ export class ViewerCore {
     this.orbit.dispose();
     this.model?.dispose();
     this.defaultScene.dispose();
+    this.groundShadow.dispose();
     this.sunRig.dispose();
     this.toneMapPass.dispose();
     this.hdrTarget?.dispose();
@@ -409,7 +503,8 @@ export class ViewerCore {
     this.model = model;
     this.defaultScene.group.visible = model === null;
     if (model) this.scene.add(model.scene);
-    placeGround(this.defaultScene.ground, model ? model.box : this.defaultScene.box);
+    this.groundShadow.place(model ? model.box : this.defaultScene.box);
+    this._applyShadows();
     this._frameBounds(true);
     this.requestRender();
   }
