@@ -8,21 +8,27 @@
 // machine's WebGL (SwiftShader here: the renderer string is printed).
 //
 // RUNS rounds of every case, each in a fresh page (median reported); one warm-up of each page first.
-//   first lit  ms from setting src (element) / calling the loader (three) to the first frame whose
-//              canvas shows lit spheres (pages/viewer-timing.js: > 2 % of an 80×60 probe above
-//              24/255, probed after each frame's rAF callbacks; capped by the element's `load`,
-//              which follows a frame drawn with the environment)
+//   first lit  ms from setting src (element; its unlit scene drawn once before, as the three page
+//              does) / calling the loader (three) to the first frame that shows lit spheres
+//              (pages/viewer-timing.js: > 2 % of an 80×60 probe above 24/255, probed in the task
+//              that drew the frame; capped by the element's `load`, which follows a frame drawn
+//              with the environment)
 //   bytes      arrived: response bodies of src ended before first lit (Resource Timing), or the
 //              element's last `progress` bytesLoaded if larger; requested: Range lengths asked
 //              for by then (three: the whole .hdr/.jpg body)
 //   complete   the element's `load` (environment the scene needs complete, a frame drawn with it);
 //              for three, the same frame as first lit
 //   prefilter  environmentInfo.prefilterMs (element); PMREMGenerator.fromEquirectangular + gl.finish
-//   frame      median interval of 60 animation frames while auto-rotating (ms; vsync-bound ≈ 16.7);
-//              both pages wait for the GPU each frame (the element's copy to its 2D canvas, the
-//              peer's 1-pixel readPixels)
+//   frame work median time of one frame drawn by hand with the GPU waited for (a 1-pixel read;
+//              with several viewers, the copy to the element's 2D canvas too), pooled over every
+//              round: all cases of a round stay loaded in their pages and are measured in turn,
+//              FRAME_BLOCKS blocks of BLOCK_FRAMES frames each, so the machine's drift hits all
+//              cases alike (measured: one page's median moves by ±15 % from minute to minute)
+//   ground     (a)'s baked ground shadow against the same frame with it drawn live, and one bake's time
+//   frame interval  median interval of 60 animation frames while auto-rotating (ms; quantised to
+//              the compositor's ≈16.7 ms ticks)
 // The machine's load average is printed: other work on the 2 cores moves every number.
-// Usage: node tests/bench/viewer.bench.js [--runs N] [--json]
+// Usage: node tests/bench/viewer.bench.js [--runs N] [--cases a,c,...] [--json]
 
 import { mkdirSync } from 'node:fs';
 import { loadavg } from 'node:os';
@@ -36,7 +42,13 @@ const RUNS =
     ? Number(args[args.indexOf('--runs') + 1])
     : 3;
 const JSON_OUT = args.includes('--json');
+/** --cases a,c: only those cases (keys below; the targets need a and c). */
+const ONLY = args.includes('--cases') ? new Set(String(args[args.indexOf('--cases') + 1]).split(',')) : null;
+/** Frames of the compositor-interval measure (auto-rotate). */
 const FRAMES = 60;
+/** Frame work: blocks per round × frames per block, each case's page in turn. */
+const FRAME_BLOCKS = 6;
+const BLOCK_FRAMES = 10;
 /** Per-case limit: SwiftShader's prefilter of a 1k panorama takes seconds; a hung case fails. */
 const CASE_TIMEOUT_MS = 120_000;
 /** Targets of issue 5. */
@@ -85,6 +97,14 @@ async function main() {
       src: f['bench.hdre'],
       background: 'none',
       attributes: { 'shadow-intensity': '0' },
+    },
+    {
+      key: 'a-live',
+      label: '(a) HDRE v4 256, ground shadow drawn live (ShadowMaterial each frame, not baked)',
+      page: ELEMENT_PAGE,
+      src: f['bench.hdre'],
+      background: 'none',
+      liveGroundShadow: true,
     },
     {
       key: 'a-kept',
@@ -149,28 +169,66 @@ async function main() {
     },
   ];
 
+  if (ONLY) cases.splice(0, cases.length, ...cases.filter((c) => ONLY.has(c.key)));
   const session = await openBrowser();
   /** @type {Record<string, any>} */
   const results = {};
+  /** @type {{mean: number, p99: number, max: number, bakeMs: number} | null} (a)'s baked vs live ground */
+  let groundCheck = null;
   try {
     for (const page of [ELEMENT_PAGE, THREE_PAGE]) {
       const c = cases.find((x) => x.page === page && x.src);
-      await runCase(session, c).catch((e) => log(`warm-up of ${page} failed: ${e.message}`));
+      if (!c) continue;
+      await runCase(session, c)
+        .then((open) => open.page.close())
+        .catch((e) => log(`warm-up of ${page} failed: ${e.message}`));
     }
     // Rounds: every case once per round, so a change in the machine's load (other work on the
     // cores) shifts every case alike instead of one case's runs.
     /** @type {Record<string, any[]>} */
     const runs = Object.fromEntries(cases.map((c) => [c.key, []]));
+    /** @type {Record<string, number[]>} frame-work samples of every round, pooled */
+    const frameWork = Object.fromEntries(cases.map((c) => [c.key, []]));
     const failed = new Map();
     for (let r = 0; r < RUNS; r++) {
-      for (const c of cases) {
-        if (!c.src || failed.has(c.key)) continue;
-        try {
-          runs[c.key].push(await runCase(session, c, r === 0 ? c.key : null));
-        } catch (e) {
-          failed.set(c.key, e.message.split('\n')[0]);
-          log(`${c.label}: FAILED ${failed.get(c.key)}`);
+      /** @type {{c: any, page: import('playwright-core').Page, errors: string[]}[]} */
+      const open = [];
+      try {
+        for (const c of cases) {
+          if (!c.src || failed.has(c.key)) continue;
+          try {
+            const done = await runCase(session, c, r === 0 ? c.key : null);
+            runs[c.key].push(done.result);
+            open.push({ c, page: done.page, errors: done.errors });
+          } catch (e) {
+            failed.set(c.key, e.message.split('\n')[0]);
+            log(`${c.label}: FAILED ${failed.get(c.key)}`);
+          }
         }
+        // Frame work, interleaved: FRAME_BLOCKS blocks of BLOCK_FRAMES frames, every loaded case
+        // in turn, so that the machine's speed drifting over seconds (SwiftShader's threads
+        // share 2 cores with the compositor) moves every case alike.
+        for (let b = 0; b < FRAME_BLOCKS; b++) {
+          for (const o of open) {
+            if (failed.has(o.c.key)) continue;
+            try {
+              frameWork[o.c.key].push(...(await o.page.evaluate((n) => window.frameWork(n), BLOCK_FRAMES)));
+            } catch (e) {
+              failed.set(o.c.key, `frame work: ${e.message.split('\n')[0]}`);
+              log(`${o.c.label}: FAILED ${failed.get(o.c.key)}`);
+            }
+          }
+        }
+        const a = open.find((o) => o.c.key === 'a');
+        if (r === 0 && a) groundCheck = await a.page.evaluate(() => window.groundShadowCheck());
+        for (const o of open) {
+          if (o.errors.length) {
+            failed.set(o.c.key, `page errors: ${o.errors.join('; ')}`);
+            log(`${o.c.label}: FAILED ${failed.get(o.c.key)}`);
+          }
+        }
+      } finally {
+        for (const o of open) await o.page.close();
       }
       log(`round ${r + 1}/${RUNS} done`);
     }
@@ -193,9 +251,9 @@ async function main() {
         bytesComplete: med('bytesComplete'),
         requestedFirstLit: med('requestedFirstLit'),
         frameMs: med('frameMs'),
-        frameWorkMs: med('frameWorkMs'),
+        frameWorkMs: median(frameWork[c.key]),
         prefilterMs: med('prefilterMs'),
-        path: runs[c.key][0].path,
+        path: [runs[c.key][0].path, runs[c.key][0].presentation].filter(Boolean).join(', '),
         renderer: runs[c.key][0].renderer,
         firstLitRunsMs: runs[c.key].map((x) => Math.round(x.firstLitMs)),
       };
@@ -209,7 +267,14 @@ async function main() {
   if (JSON_OUT) {
     console.log(
       JSON.stringify(
-        { renderer, runs: RUNS, loadAverage: { start: Number(startLoad), end: loadavg()[0] }, results, targets },
+        {
+          renderer,
+          runs: RUNS,
+          loadAverage: { start: Number(startLoad), end: loadavg()[0] },
+          results,
+          groundCheck,
+          targets,
+        },
         null,
         2,
       ),
@@ -234,12 +299,22 @@ async function main() {
         `| ${r.label} | ${r.path} | ${fmtMs(r.firstLitMs)} | ${fmtBytes(r.bytesFirstLit)} | ${fmtBytes(r.requestedFirstLit)} | ${fmtMs(r.completeMs)} | ${fmtBytes(r.bytesComplete)} | ${fmtMs(r.prefilterMs)} | ${fmtMs(r.frameWorkMs)} | ${fmtMs(r.frameMs)} |`,
       );
     }
+    if (groundCheck) {
+      const g = groundCheck;
+      console.log(
+        `\nGround shadow of (a), baked against drawn live (three's ShadowMaterial, the reference): one bake ${fmtMs(g.bakeMs)} (when the sun, rotation or content change); frame differences in display codes (max over RGB): mean ${g.mean.toFixed(3)}, p99 ${g.p99}, max ${g.max}. Frame work, baked ${fmtMs(results.a?.frameWorkMs)} vs live ${fmtMs(results['a-live']?.frameWorkMs)}.`,
+      );
+    }
     console.log('\nTargets (issue 5):');
     for (const t of targets) console.log(`- ${t.verdict} ${t.line}`);
   }
 }
 
-/** One fresh page, one run of case `c`; `shot` names a screenshot of the final frame. */
+/**
+ * One fresh page, one run of case `c` up to its frame work (left to the caller: the page stays
+ * open, with window.frameWork); `shot` names a screenshot of the final frame.
+ * @returns {Promise<{result: any, page: import('playwright-core').Page, errors: string[]}>}
+ */
 async function runCase(session, c, shot = null) {
   const page = await session.browser.newPage({ viewport: { width: 700, height: 520 }, deviceScaleFactor: 1 });
   const errors = [];
@@ -267,6 +342,7 @@ async function runCase(session, c, shot = null) {
         kind: c.kind,
         background: c.background,
         attributes: c.attributes ?? {},
+        liveGroundShadow: c.liveGroundShadow ?? false,
         frames: FRAMES,
       }),
       CASE_TIMEOUT_MS,
@@ -274,9 +350,10 @@ async function runCase(session, c, shot = null) {
     );
     if (shot) await page.screenshot({ path: `/tmp/shots/viewer-bench/${shot}.png` });
     if (errors.length) throw new Error(`page errors: ${errors.join('; ')}`);
-    return result;
-  } finally {
+    return { result, page, errors };
+  } catch (e) {
     await page.close();
+    throw e;
   }
 }
 

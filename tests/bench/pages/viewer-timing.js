@@ -16,33 +16,33 @@ const LIT_LEVEL = 24;
 const LIT_FRACTION = 0.02;
 
 /**
- * Resolves with performance.now() of the first animation frame in which `canvas` (2D or WebGL,
- * drawn in an earlier callback of the same or an earlier frame) shows lit pixels.
- * @param {HTMLCanvasElement} canvas
- * @param {() => void} [draw] called first in each frame (a page that draws in this loop)
+ * Resolves with performance.now() of the end of the first frame the viewer draws that shows lit
+ * pixels: each frame is probed from its onFrame callback, in the task that drew it, while the
+ * shared WebGL canvas still holds it (its drawing buffer is not preserved past the task, and
+ * whether the frame is copied to the element's canvas or shown directly does not matter).
+ * @param {any} core the element's ViewerCore (`el._core`)
  */
-window.watchFirstLit = (canvas, draw) => {
+window.watchFirstLit = (core) => {
   const probe = document.createElement('canvas');
   probe.width = PROBE_W;
   probe.height = PROBE_H;
   const ctx = probe.getContext('2d', { willReadFrequently: true });
+  const previous = core.onFrame;
   return new Promise((resolve) => {
-    // Probed from a task queued by the rAF callback: it runs after every rAF callback of that
-    // frame (the viewer draws into its canvas inside one), so a frame is seen in the frame it is drawn.
-    const check = () => {
+    core.onFrame = (info) => {
+      previous(info);
+      const source = core.shared.canvas;
       ctx.clearRect(0, 0, PROBE_W, PROBE_H);
-      ctx.drawImage(canvas, 0, 0, PROBE_W, PROBE_H);
+      // The frame is the bottom-left width × height of the shared canvas (2D rows run top-down).
+      ctx.drawImage(source, 0, source.height - core.height, core.width, core.height, 0, 0, PROBE_W, PROBE_H);
       const d = ctx.getImageData(0, 0, PROBE_W, PROBE_H).data;
       let lit = 0;
       for (let i = 0; i < d.length; i += 4) if (d[i + 3] > 0 && Math.max(d[i], d[i + 1], d[i + 2]) > LIT_LEVEL) lit++;
-      if (lit > LIT_FRACTION * PROBE_W * PROBE_H) resolve(performance.now());
-      else requestAnimationFrame(tick);
+      if (lit > LIT_FRACTION * PROBE_W * PROBE_H) {
+        core.onFrame = previous;
+        resolve(performance.now());
+      }
     };
-    const tick = () => {
-      draw?.();
-      setTimeout(check, 0);
-    };
-    requestAnimationFrame(tick);
   });
 };
 
@@ -65,18 +65,18 @@ window.medianFrameInterval = (frames = 60, draw) =>
   });
 
 /**
- * Median wall time of `work()` over `frames` animation frames, ms: one frame's rendering with the
- * GPU waited for (work ends with a 1-pixel read), so it measures what a frame costs rather than
- * how many compositor ticks (≈16.7 ms each) it spans.
+ * Wall times of `work()` in `frames` animation frames, ms (in order): one frame's rendering with
+ * the GPU waited for (work ends with a read of the frame), so it measures what a frame costs
+ * rather than how many compositor ticks (≈16.7 ms each) it spans.
  */
-window.medianFrameWork = (frames = 60, work) =>
+window.frameWorkSamples = (frames, work) =>
   new Promise((resolve) => {
     const ms = [];
     const tick = () => {
       const t = performance.now();
       work();
       ms.push(performance.now() - t);
-      if (ms.length >= frames) resolve(ms.sort((a, b) => a - b)[ms.length >> 1]);
+      if (ms.length >= frames) resolve(ms);
       else requestAnimationFrame(tick);
     };
     requestAnimationFrame(tick);

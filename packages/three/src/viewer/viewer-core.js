@@ -395,6 +395,9 @@ export class ViewerCore {
 
   /** A frame drawn now and copied into a new 2D canvas (same task: the drawing buffer is valid). */
   _snapshot() {
+    // Without a frame of its own, the shared canvas holds another viewer's (or nothing).
+    if (this.disposed) throw new Error('hdre-viewer: capture after dispose');
+    if (this.shared.contextLost) throw new Error('hdre-viewer: capture while the WebGL context is lost');
     this.renderNow();
     const canvas = document.createElement('canvas');
     const context = /** @type {CanvasRenderingContext2D} */ (canvas.getContext('2d', { willReadFrequently: true }));
