@@ -42,11 +42,18 @@ afterAll(async () => {
 });
 
 describe('<hdre-viewer> default scene', () => {
-  test('without src: default spheres, no environment, no events', async () => {
+  test('without src: default spheres lit by the neutral studio, no background, no events', async () => {
     await setAndDraw({});
     expect(await events()).toEqual([]);
     expect(await evaluate(() => document.getElementById('viewer').environmentInfo)).toBe(null);
+    expect(await evaluate(() => /** @type {any} */ (document.getElementById('viewer'))._core.env?.path)).toBe(
+      'neutral',
+    );
+    const s = await viewerStats();
     await shot('no-environment');
+    // The spheres are lit (never black); the studio is not shown: the corner stays transparent.
+    expect(s.lit).toBeGreaterThan(0.15);
+    expect(s.corner[3]).toBe(0);
   });
 
   test('a v4 .hdre lights the spheres: one load after progress, right way up and round', async () => {

@@ -134,3 +134,4 @@ export { GAIN_MAP_DEFAULTS, computeGainMap } from './codecs/ultrahdr/gain-map.js
 export { encodeUltraHdr } from './codecs/ultrahdr/encode-ultrahdr.js';
 export { decodeUltraHdr } from './codecs/ultrahdr/decode-ultrahdr.js';
 export { readUltraHdrMetadata, hasGainMapSignal } from './codecs/ultrahdr/read-ultrahdr-metadata.js';
+export { NEUTRAL_STUDIO, STUDIO_SAMPLES, neutralStudio, neutralStudioRadiance } from './studio/neutral-studio.js';

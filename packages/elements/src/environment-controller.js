@@ -1,4 +1,8 @@
 import { HdrePmrem, loadEnvironment, panoramaToPmrem, sunLight } from '@hdre/three';
+import { neutralStudio } from '@hdre/core';
+
+/** Face size of the neutral studio shown without a src (4 levels, 64 … 8). */
+export const NEUTRAL_FACE_SIZE = 64;
 
 /**
  * Loads `src` for one viewer and keeps its environment on the GPU: HDRE sources go through
@@ -6,6 +10,8 @@ import { HdrePmrem, loadEnvironment, panoramaToPmrem, sunLight } from '@hdre/thr
  * (the scene lights up from the first chunks and sharpens as levels arrive: path
  * 'hdre-prefiltered'); panoramas (.hdr, .exr, UltraHDR) through panoramaToPmrem once complete
  * (path 'runtime-pmrem'). A new load aborts the previous one; a superseded load reports nothing.
+ * Without a src, or after a failed one, core's neutral studio lights the scene (path 'neutral',
+ * no background, no `load`, environmentInfo null): the spheres are never black for want of one.
  *
  * @typedef {{ format: string, path: 'hdre-prefiltered' | 'runtime-pmrem', faceSize: number,
  *   levelsLoaded: number[], bytesLoaded: number, prefilterMs: number }} EnvironmentInfo
@@ -43,6 +49,8 @@ export class EnvironmentController {
     this.retired = [];
     /** The src whose `load` was reported (null: none yet). @type {string | null} */
     this.loadedFor = null;
+    /** The neutral studio's PMREM, made on first need and kept. @type {HdrePmrem | null} */
+    this.neutral = null;
   }
 
   get renderer() {
@@ -162,7 +170,10 @@ export class EnvironmentController {
 
   /** After a context restore: the GPU copies are rebuilt from the kept CPU data. */
   rebuild() {
-    if (this.pmrem && this.source) {
+    this.neutral?.rebuild();
+    if (this.core.env?.path === 'neutral') {
+      this.core.setEnvironment(this._neutral());
+    } else if (this.pmrem && this.source) {
       this.pmrem.rebuild();
       this.core.setEnvironment({ ...this.core.env, texture: this.pmrem.texture });
     } else if (this.panorama && this.source) {
@@ -185,14 +196,44 @@ export class EnvironmentController {
 
   dispose() {
     this.cancel();
-    this._clear();
+    this._clear(false);
+    this.neutral?.dispose();
+    this.neutral = null;
   }
 
-  /** Removes the environment from the scene and frees every GPU copy. */
-  _clear() {
-    this.core.setEnvironment(null);
+  /**
+   * Puts the neutral studio in place of the environment (or nothing, `neutral` false) and frees
+   * every GPU copy of the src.
+   * @param {boolean} [neutral]
+   */
+  _clear(neutral = true) {
+    let env = null;
+    if (neutral) {
+      try {
+        env = this._neutral();
+      } catch (e) {
+        // Without it the scene is unlit, not broken: the error is the page's to see.
+        queueMicrotask(() => {
+          throw e;
+        });
+      }
+    }
+    this.core.setEnvironment(env);
     this._retire();
     this._disposeRetired();
+  }
+
+  /**
+   * The neutral studio as a ViewerEnvironment (its CPU levels are made once per page).
+   * @returns {NonNullable<Parameters<import('@hdre/three').ViewerCore['setEnvironment']>[0]>}
+   */
+  _neutral() {
+    if (!this.neutral) {
+      const pmrem = new HdrePmrem(this.renderer, { faceSize: NEUTRAL_FACE_SIZE });
+      pmrem.update(neutralSource(), { diffuse: 'auto' });
+      this.neutral = pmrem;
+    }
+    return { texture: this.neutral.texture, background: null, sun: null, path: 'neutral' };
   }
 
   /** Moves the current GPU copies aside (still on screen) for the next load to replace. */
@@ -224,6 +265,21 @@ export class EnvironmentController {
       prefilterMs,
     });
   }
+}
+
+/** @type {{levels: {size: number, roughness: number, faces: Float32Array[]}[], sh: number[][]} | null} */
+let neutralCache = null;
+
+/** core's neutral studio as an HDRE-like source for HdrePmrem, made on first use (≈ 30–70 ms). */
+function neutralSource() {
+  if (!neutralCache) {
+    const studio = neutralStudio({ faceSize: NEUTRAL_FACE_SIZE });
+    neutralCache = {
+      levels: studio.levels.map((cube, k) => ({ size: cube.size, roughness: studio.roughness[k], faces: cube.faces })),
+      sh: studio.sh,
+    };
+  }
+  return neutralCache;
 }
 
 /** Lod-0 face size of a three r187 PMREM texture (its `mipmaps` list one {width, height} per lod). */

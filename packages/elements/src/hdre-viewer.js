@@ -220,6 +220,8 @@ export class HdreViewer extends LitElement {
       },
     });
     if (reapply) this.updated(new Map(Object.keys(HdreViewer.properties).map((k) => [k, undefined])));
+    // No src yet (so no change of it to come): the neutral studio lights the scene meanwhile.
+    else if (!this.src) this._loadSrc();
   }
 
   _stop() {

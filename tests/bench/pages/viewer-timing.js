@@ -31,6 +31,8 @@ window.watchFirstLit = (core) => {
   return new Promise((resolve) => {
     core.onFrame = (info) => {
       previous(info);
+      // Frames lit by the neutral studio (shown before src is set) are not the src's.
+      if (!core.env || core.env.path === 'neutral') return;
       const source = core.shared.canvas;
       ctx.clearRect(0, 0, PROBE_W, PROBE_H);
       // The frame is the bottom-left width × height of the shared canvas (2D rows run top-down).

@@ -35,9 +35,10 @@ import { MAX_EXPOSURE_EV, TONE_MAPPINGS } from '@hdre/core';
  *
  * @typedef {{ texture: import('three').Texture, background: import('three').Texture | null,
  *   sun: { direction: ArrayLike<number>, color: ArrayLike<number>, intensity: number } | null,
- *   path: 'hdre-prefiltered' | 'runtime-pmrem' }} ViewerEnvironment
+ *   path: 'hdre-prefiltered' | 'runtime-pmrem' | 'neutral' }} ViewerEnvironment
  *   texture: an isPMREMTexture cube (scene.environment); background: the skybox texture or null
- *   (then the skybox reads the PMREM's sharpest lod)
+ *   (then the skybox reads the PMREM's sharpest lod); path 'neutral': a light without a picture,
+ *   never shown as a background
  */
 
 /**
@@ -487,7 +488,8 @@ export class ViewerCore {
     const { mode, blur } = this.background;
     const env = this.env;
     this.scene.backgroundBlurriness = 0;
-    if (!env || mode === 'none' || mode === 'color') {
+    // The neutral studio lights the scene; it is not a picture to show.
+    if (!env || env.path === 'neutral' || mode === 'none' || mode === 'color') {
       this.scene.background = null;
     } else if (mode === 'blur') {
       this.scene.background = env.texture;
