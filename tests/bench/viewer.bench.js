@@ -89,6 +89,14 @@ async function main() {
   const f = fx.files;
   const cases = [
     { key: 'a', label: '(a) HDRE v4 256, <hdre-viewer>', page: ELEMENT_PAGE, src: f['bench.hdre'], background: 'none' },
+    {
+      key: 'a-markup',
+      label: '(a) HDRE v4 256, src in the markup (t0 = insertion, nothing compiled before)',
+      page: ELEMENT_PAGE,
+      src: f['bench.hdre'],
+      background: 'none',
+      srcInMarkup: true,
+    },
     { key: 'a-sky', label: '(a) HDRE v4 256, skybox', page: ELEMENT_PAGE, src: f['bench.hdre'], background: 'skybox' },
     {
       key: 'a-noshadow',
@@ -343,6 +351,7 @@ async function runCase(session, c, shot = null) {
         background: c.background,
         attributes: c.attributes ?? {},
         liveGroundShadow: c.liveGroundShadow ?? false,
+        srcInMarkup: c.srcInMarkup ?? false,
         frames: FRAMES,
       }),
       CASE_TIMEOUT_MS,
@@ -387,6 +396,15 @@ function checkTargets(r) {
       verdict: verdict(a.frameWorkMs <= frameLimit),
       line: `(a) steady frame work ${fmtMs(a.frameWorkMs)} ≤ (c) ${fmtMs(c.frameWorkMs)} × ${1 + FRAME_NOISE.relative} + ${FRAME_NOISE.ms} ms noise = ${fmtMs(frameLimit)} — (a) draws more than (c): its extracted sun is a directional light with shadows (compositor frame interval: (a) ${fmtMs(a.frameMs)}, (c) ${fmtMs(c.frameMs)})`,
     },
+    ok(r['a-markup'])
+      ? {
+          verdict: verdict(
+            r['a-markup'].firstLitMs <= FIRST_LIT_RATIO * c.firstLitMs &&
+              r['a-markup'].completeMs <= COMPLETE_RATIO * c.completeMs,
+          ),
+          line: `(a) with src in the markup: first lit ${fmtMs(r['a-markup'].firstLitMs)} ≤ ${fmtMs(FIRST_LIT_RATIO * c.firstLitMs)} (ratio ${(r['a-markup'].firstLitMs / c.firstLitMs).toFixed(3)}); complete ${fmtMs(r['a-markup'].completeMs)} ≤ ${fmtMs(COMPLETE_RATIO * c.completeMs)}`,
+        }
+      : { verdict: 'UNKNOWN', line: '(a) with src in the markup: the row failed' },
     ...[
       ['a-noshadow', 'with shadow-intensity="0" (the sun still a light, no shadow map or ground)'],
       ['a-kept', 'with the sun kept in the levels (lit like (c): IBL only)'],
