@@ -212,10 +212,8 @@ export class EnvironmentController {
       try {
         env = this._neutral();
       } catch (e) {
-        // Without it the scene is unlit, not broken: the error is the page's to see.
-        queueMicrotask(() => {
-          throw e;
-        });
+        // Without it the scene is unlit, not broken: said on the console, not as the src's error.
+        console.warn('hdre-viewer: the neutral studio could not be made; the scene stays unlit.', e);
       }
     }
     this.core.setEnvironment(env);
