@@ -7,7 +7,7 @@ import {
   PMREMGenerator,
   RGBAFormat,
 } from 'three';
-import { floatsToHalves } from '@hdre/core';
+import { floatsToHalves, toRgbaTexels } from '@hdre/core';
 
 /**
  * The runtime-prefiltering path for panoramas (.hdr, .exr, UltraHDR .jpg): three's own
@@ -98,22 +98,11 @@ function equirectTexture(image) {
   if (!(data instanceof Float32Array) || data.length !== width * height * channels) {
     throw new TypeError(`panoramaToPmrem: equirect.data must be a Float32Array of ${width}×${height}×${channels}`);
   }
-  const rowIn = width * channels;
-  const rgba = new Float32Array(width * height * 4);
-  for (let y = 0; y < height; y++) {
-    const from = (height - 1 - y) * rowIn;
-    const to = y * width * 4;
-    if (channels === 4) {
-      rgba.set(data.subarray(from, from + rowIn), to);
-    } else {
-      for (let x = 0; x < width; x++) {
-        rgba[to + 4 * x] = data[from + 3 * x];
-        rgba[to + 4 * x + 1] = data[from + 3 * x + 1];
-        rgba[to + 4 * x + 2] = data[from + 3 * x + 2];
-        rgba[to + 4 * x + 3] = 1;
-      }
-    }
-  }
+  // RGBA (core's one expansion), rows bottom-up for the upload (flipY stays false).
+  const texels = toRgbaTexels(data, channels);
+  const row = width * 4;
+  const rgba = new Float32Array(texels.length);
+  for (let y = 0; y < height; y++) rgba.set(texels.subarray((height - 1 - y) * row, (height - y) * row), y * row);
   const halves = floatsToHalves(rgba, new Uint16Array(rgba.length), { saturate: true });
   const texture = new DataTexture(halves, width, height, RGBAFormat, HalfFloatType);
   texture.mapping = EquirectangularReflectionMapping;

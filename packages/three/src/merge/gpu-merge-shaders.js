@@ -41,13 +41,6 @@ export const STATE_TARGETS = 4;
 /** Most images one pass of a merge with coverage masks takes: one bit each in the R32UI texel. */
 export const COVERAGE_BITS = 32;
 
-/** A full-screen triangle: clip-space positions in, nothing out. */
-export const MERGE_VERTEX_SHADER = /* glsl */ `
-precision highp float;
-in vec3 position;
-void main() { gl_Position = vec4(position.xy, 0.0, 1.0); }
-`;
-
 /** @typedef {'rgba' | 'rgb' | 'grey'} CodeLayout how an image's codes sit in its texture */
 
 /**

@@ -1,11 +1,8 @@
 import {
-  BufferAttribute,
-  BufferGeometry,
   Camera,
   DataTexture,
   FloatType,
   GLSL3,
-  Mesh,
   NearestFilter,
   RGBAFormat,
   RGBAIntegerFormat,
@@ -18,7 +15,8 @@ import {
   WebGLRenderTarget,
 } from 'three';
 import { CLIPPED_ALL, DARK_ALL, FELL_BACK, createImage } from '@hdre/core';
-import { MERGE_VERTEX_SHADER, STATE_TARGETS, mergeFragmentShader } from './gpu-merge-shaders.js';
+import { STATE_TARGETS, mergeFragmentShader } from './gpu-merge-shaders.js';
+import { FULL_SCREEN_VERTEX_SHADER, createFullScreenTriangle } from '../gpu/full-screen-triangle.js';
 import { gpuMergeTables, tableTexture } from './gpu-merge-tables.js';
 import { GPU_MERGE_DEFAULTS, checkGpuOptions, planPasses } from './gpu-merge-plan.js';
 
@@ -110,10 +108,7 @@ export function createGpuMerger(renderer) {
   if (!renderer.extensions.has('EXT_color_buffer_float')) {
     throw new Error('mergeExposuresGpu: this GPU cannot render to float32 targets (no EXT_color_buffer_float)');
   }
-  const geometry = new BufferGeometry();
-  geometry.setAttribute('position', new BufferAttribute(new Float32Array([-1, -1, 0, 3, -1, 0, -1, 3, 0]), 3));
-  const mesh = new Mesh(geometry);
-  mesh.frustumCulled = false;
+  const mesh = createFullScreenTriangle();
   const scene = new Scene();
   scene.add(mesh);
   /** @type {Map<string, RawShaderMaterial>} fragment source -> material */
@@ -131,7 +126,7 @@ export function createGpuMerger(renderer) {
       if (!material) {
         material = new RawShaderMaterial({
           glslVersion: GLSL3,
-          vertexShader: MERGE_VERTEX_SHADER,
+          vertexShader: FULL_SCREEN_VERTEX_SHADER,
           fragmentShader: source,
           uniforms: Object.fromEntries(names.map((name) => [name, { value: null }])),
           depthTest: false,
@@ -154,13 +149,13 @@ export function createGpuMerger(renderer) {
       disposed = true;
       for (const material of materials.values()) material.dispose();
       materials.clear();
-      geometry.dispose();
+      mesh.geometry.dispose();
     },
   };
 }
 
 /**
- * @param {{renderer: import('three').WebGLRenderer, scene: Scene, mesh: Mesh, camera: Camera,
+ * @param {{renderer: import('three').WebGLRenderer, scene: Scene, mesh: import('three').Mesh, camera: Camera,
  *   material: (shape: import('./gpu-merge-shaders.js').PassShape, names: string[]) => RawShaderMaterial}} gpu
  * @param {ReturnType<typeof gpuMergeTables>} job @param {ReturnType<typeof planPasses>} plan
  * @param {GpuMergeOptions} options

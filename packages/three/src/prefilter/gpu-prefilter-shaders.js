@@ -36,13 +36,6 @@ export const BRIGHT_PER_ROW = 1024;
  */
 export const SUM_BLOCK = 64;
 
-/** A full-screen triangle: clip-space positions in, nothing out. */
-export const PREFILTER_VERTEX_SHADER = /* glsl */ `
-precision highp float;
-in vec3 position;
-void main() { gl_Position = vec4(position.xy, 0.0, 1.0); }
-`;
-
 const COMMON = /* glsl */ `
 precision highp float;
 precision highp int;

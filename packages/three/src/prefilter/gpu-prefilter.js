@@ -1,6 +1,4 @@
 import {
-  BufferAttribute,
-  BufferGeometry,
   Camera,
   CubeTexture,
   DataTexture,
@@ -10,7 +8,6 @@ import {
   LinearFilter,
   LinearMipmapLinearFilter,
   LinearMipmapNearestFilter,
-  Mesh,
   NearestFilter,
   RGBAFormat,
   RawShaderMaterial,
@@ -18,6 +15,7 @@ import {
   WebGLCubeRenderTarget,
   WebGLRenderTarget,
 } from 'three';
+import { FULL_SCREEN_VERTEX_SHADER, createFullScreenTriangle } from '../gpu/full-screen-triangle.js';
 import {
   assertCubeMap,
   createCubeMap,
@@ -31,12 +29,7 @@ import {
   texelSolidAngle,
   toRgbaTexels,
 } from '@hdre/core';
-import {
-  BRIGHT_PER_ROW,
-  IMPORTANCE_PER_ROW,
-  PREFILTER_VERTEX_SHADER,
-  prefilterFragmentShader,
-} from './gpu-prefilter-shaders.js';
+import { BRIGHT_PER_ROW, IMPORTANCE_PER_ROW, prefilterFragmentShader } from './gpu-prefilter-shaders.js';
 
 /**
  * The GGX prefilter of @hdre/core (`prefilterGgx`, packages/core/src/prefilter/prefilter-ggx.js)
@@ -148,10 +141,8 @@ async function run(renderer, gl, plan, options) {
   const track = (/** @type {any} */ x) => (owned.push(x), x);
   const cached = new Map();
   const once = (key, make) => (cached.has(key) ? cached.get(key) : cached.set(key, track(make())).get(key));
-  const geometry = track(new BufferGeometry());
-  geometry.setAttribute('position', new BufferAttribute(new Float32Array([-1, -1, 0, 3, -1, 0, -1, 3, 0]), 3));
-  const mesh = new Mesh(geometry);
-  mesh.frustumCulled = false;
+  const mesh = createFullScreenTriangle();
+  track(mesh.geometry);
   const scene = new Scene().add(mesh);
   const camera = new Camera();
   const previousTarget = renderer.getRenderTarget();
@@ -284,7 +275,7 @@ function levelMaterial(plan, k, once) {
   const material = once(`material ${method} ${bright}`, () => {
     return new RawShaderMaterial({
       glslVersion: GLSL3,
-      vertexShader: PREFILTER_VERTEX_SHADER,
+      vertexShader: FULL_SCREEN_VERTEX_SHADER,
       fragmentShader: prefilterFragmentShader({ method, bright }),
       uniforms: {},
       depthTest: false,

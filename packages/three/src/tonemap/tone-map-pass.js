@@ -1,11 +1,8 @@
 import {
-  BufferAttribute,
-  BufferGeometry,
   Camera,
   FloatType,
   GLSL3,
   HalfFloatType,
-  Mesh,
   NearestFilter,
   NoBlending,
   RGBAFormat,
@@ -16,15 +13,10 @@ import {
   Vector4,
   WebGLRenderTarget,
 } from 'three';
+import { FULL_SCREEN_VERTEX_SHADER, createFullScreenTriangle } from '../gpu/full-screen-triangle.js';
 import { halfToFloat } from '@hdre/core';
 import { LOG_AVERAGE_DELTA, resolveToneMapOptions, SCENE_KEYED_TONE_MAPPINGS } from '@hdre/core';
-import {
-  STATS_BLOCK,
-  STATS_FRAGMENT_SHADER,
-  TONE_MAP_FRAGMENT_SHADER,
-  TONE_MAP_VERTEX_SHADER,
-  operatorDefine,
-} from './tone-map-shaders.js';
+import { STATS_BLOCK, STATS_FRAGMENT_SHADER, TONE_MAP_FRAGMENT_SHADER, operatorDefine } from './tone-map-shaders.js';
 
 /**
  * The GPU tone-map pass of `<hdre-viewer>`: a linear HDR render target in, display-encoded pixels
@@ -69,10 +61,7 @@ export function createToneMapPass(options = {}) {
   if (statsType !== 'auto' && statsType !== 'float' && statsType !== 'half') {
     throw new RangeError(`createToneMapPass: statsType must be "auto", "float" or "half", got ${statsType}`);
   }
-  const geometry = new BufferGeometry();
-  geometry.setAttribute('position', new BufferAttribute(new Float32Array([-1, -1, 0, 3, -1, 0, -1, 3, 0]), 3));
-  const mesh = new Mesh(geometry);
-  mesh.frustumCulled = false;
+  const mesh = createFullScreenTriangle();
   const scene = new Scene().add(mesh);
   const camera = new Camera();
   /** @type {Map<string, RawShaderMaterial>} */
@@ -81,7 +70,7 @@ export function createToneMapPass(options = {}) {
     (first) =>
       new RawShaderMaterial({
         glslVersion: GLSL3,
-        vertexShader: TONE_MAP_VERTEX_SHADER,
+        vertexShader: FULL_SCREEN_VERTEX_SHADER,
         fragmentShader: STATS_FRAGMENT_SHADER,
         defines: { ...(first ? { FIRST: 1 } : {}), ...(first && alphaMask ? { ALPHA_MASK: 1 } : {}) },
         uniforms: { source: { value: null }, sourceSize: { value: new Vector2() }, delta: { value: delta } },
@@ -104,7 +93,7 @@ export function createToneMapPass(options = {}) {
     if (!material) {
       material = new RawShaderMaterial({
         glslVersion: GLSL3,
-        vertexShader: TONE_MAP_VERTEX_SHADER,
+        vertexShader: FULL_SCREEN_VERTEX_SHADER,
         fragmentShader: TONE_MAP_FRAGMENT_SHADER,
         defines: { OPERATOR: operatorDefine(operator) },
         uniforms: {
@@ -238,7 +227,7 @@ export function createToneMapPass(options = {}) {
       for (const m of finals.values()) m.dispose();
       finals.clear();
       for (const m of statsMaterials) m.dispose();
-      geometry.dispose();
+      mesh.geometry.dispose();
       statsValid = false;
     },
   };

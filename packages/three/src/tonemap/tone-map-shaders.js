@@ -48,13 +48,6 @@ function mat3(m) {
   return `mat3(${col(0)}, ${col(1)}, ${col(2)})`;
 }
 
-/** Full-screen triangle: clip-space positions in, nothing out. */
-export const TONE_MAP_VERTEX_SHADER = /* glsl */ `
-precision highp float;
-in vec3 position;
-void main() { gl_Position = vec4(position.xy, 0.0, 1.0); }
-`;
-
 const COMMON = /* glsl */ `
 precision highp float;
 precision highp int;

@@ -26,7 +26,6 @@ export class RenderScheduler {
     this.viewers = new Set();
     /** @type {number | null} */
     this.pending = null;
-    this.ticks = 0;
     this._tick = (now) => this.tick(now);
     this._onVisibility = () => this.request();
     this._listening = false;
@@ -67,7 +66,6 @@ export class RenderScheduler {
   /** @param {number} now rAF timestamp, ms */
   tick(now) {
     this.pending = null;
-    this.ticks++;
     if (!this._docVisible()) return;
     for (const v of [...this.viewers]) {
       if (!this.viewers.has(v) || !v.isVisible() || !v.wantsFrame()) continue;

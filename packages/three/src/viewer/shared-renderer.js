@@ -66,7 +66,6 @@ export class SharedRenderer {
     this._under = '';
     this.contextLost = false;
     this.refs = 0;
-    this.frames = 0;
     this._onLost = () => {
       this.contextLost = true;
       for (const c of [...this.clients]) c.onContextLost?.();
@@ -140,16 +139,6 @@ export class SharedRenderer {
    *   given (background="color" is not tone-mapped); null: the result replaces the pixels
    */
   present(context, width, height, underColor = null) {
-    this.copyTo(context, width, height, underColor);
-    this.frames++;
-  }
-
-  /**
-   * present()'s copy, not counted as a presented frame (captures).
-   * @param {CanvasRenderingContext2D} context @param {number} width @param {number} height
-   * @param {string | null} [underColor]
-   */
-  copyTo(context, width, height, underColor = null) {
     const target = context.canvas;
     if (target.width !== width || target.height !== height) {
       target.width = width;
@@ -175,7 +164,6 @@ export class SharedRenderer {
     // Compared with what was set (the style reads colours back normalised to rgb()).
     if (this._under !== color) this.canvas.style.backgroundColor = color;
     this._under = color;
-    this.frames++;
   }
 
   dispose() {

@@ -402,7 +402,7 @@ export class ViewerCore {
     this.renderNow();
     const canvas = document.createElement('canvas');
     const context = /** @type {CanvasRenderingContext2D} */ (canvas.getContext('2d', { willReadFrequently: true }));
-    this.shared.copyTo(context, this.width, this.height, this._underColor());
+    this.shared.present(context, this.width, this.height, this._underColor());
     return canvas;
   }
 
