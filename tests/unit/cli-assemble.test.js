@@ -1,9 +1,7 @@
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { spawn } from 'node:child_process';
 import { mkdirSync, mkdtempSync, readFileSync, readdirSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { fileURLToPath } from 'node:url';
 import { crc32, deflateSync } from 'node:zlib';
 import { encode as encodePng } from 'fast-png';
 import jpeg from 'jpeg-js';
@@ -14,8 +12,8 @@ import { parseTimes, runAssemble } from '../../packages/cli/src/commands/assembl
 import { InputError, UsageError } from '../../packages/cli/src/cli-errors.js';
 import { mutateAndDecode } from '../helpers/bad-input.js';
 import { seededRandom } from '../helpers/random.js';
+import { runHdre } from '../helpers/run-cli.js';
 
-const BIN = fileURLToPath(new URL('../../packages/cli/bin/hdre.js', import.meta.url));
 const root = mkdtempSync(join(tmpdir(), 'hdre-assemble-test-'));
 afterAll(() => rmSync(root, { recursive: true, force: true }));
 
@@ -27,22 +25,8 @@ function folder() {
   return dir;
 }
 
-/**
- * Runs `node hdre.js ...args` in `cwd` (so messages name files as given) without blocking the
- * other concurrent cases.
- * @returns {Promise<{status: number | null, stdout: string, stderr: string}>}
- */
-function hdre(cwd, ...args) {
-  return new Promise((done, fail) => {
-    const child = spawn(process.execPath, [BIN, ...args], { cwd, stdio: ['ignore', 'pipe', 'pipe'] });
-    let stdout = '';
-    let stderr = '';
-    child.stdout.on('data', (d) => (stdout += d));
-    child.stderr.on('data', (d) => (stderr += d));
-    child.on('error', fail);
-    child.on('close', (status) => done({ status, stdout, stderr }));
-  });
-}
+/** `hdre ...args` run in `cwd` (tests/helpers/run-cli.js). */
+const hdre = (/** @type {string} */ cwd, /** @type {string[]} */ ...args) => runHdre(cwd, args);
 
 const lines = (/** @type {string} */ s) => s.split('\n').filter((l) => l !== '');
 

@@ -1,5 +1,5 @@
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { spawn, spawnSync } from 'node:child_process';
+import { spawnSync } from 'node:child_process';
 import { createHash } from 'node:crypto';
 import { existsSync, mkdirSync, mkdtempSync, readdirSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -24,27 +24,15 @@ import { runConvert } from '../../packages/cli/src/commands/convert.js';
 import { runInfo } from '../../packages/cli/src/commands/info.js';
 import { InputError, UsageError } from '../../packages/cli/src/cli-errors.js';
 import { FIXTURES, LOUNGE_PATH, readBytes } from '../helpers/fixtures.js';
+import { runHdre } from '../helpers/run-cli.js';
 
 const ROOT = fileURLToPath(new URL('../..', import.meta.url));
 const BIN = 'packages/cli/bin/hdre.js';
 const dir = mkdtempSync(join(tmpdir(), 'hdre-bake-test-'));
 afterAll(() => rmSync(dir, { recursive: true, force: true }));
 
-/**
- * Runs `node packages/cli/bin/hdre.js ...args` from the repository root without blocking other cases.
- * @returns {Promise<{status: number | null, stdout: string, stderr: string}>}
- */
-function hdre(...args) {
-  return new Promise((done, fail) => {
-    const child = spawn(process.execPath, [BIN, ...args], { cwd: ROOT, stdio: ['ignore', 'pipe', 'pipe'] });
-    let stdout = '';
-    let stderr = '';
-    child.stdout.on('data', (d) => (stdout += d));
-    child.stderr.on('data', (d) => (stderr += d));
-    child.on('error', fail);
-    child.on('close', (status) => done({ status, stdout, stderr }));
-  });
-}
+/** `hdre ...args` run from the repository root (tests/helpers/run-cli.js). */
+const hdre = (/** @type {string[]} */ ...args) => runHdre(ROOT, args);
 
 /** What bin/hdre.js dispatches to, and which flags take a value. */
 const IN_PROCESS = {

@@ -1,33 +1,21 @@
 // The hdre CLI with UltraHDR (gain-map JPEG): convert to and from .jpg, info, bake from .jpg, and
 // the CLI's bad-input contract (one line on stderr, exit 1, no output file left).
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { spawn } from 'node:child_process';
 import { existsSync, mkdtempSync, readFileSync, readdirSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { fileURLToPath } from 'node:url';
 import jpeg from 'jpeg-js';
 import { createImage } from '../../packages/core/src/image/float-image.js';
 import { encodeHdr } from '../../packages/core/src/codecs/radiance-hdr/encode-hdr.js';
 import { decodeHdr } from '../../packages/core/src/codecs/radiance-hdr/decode-hdr.js';
 import { decodeUltraHdrFile } from '../../packages/cli/src/read-ultrahdr.js';
+import { runHdre } from '../helpers/run-cli.js';
 
-const BIN = fileURLToPath(new URL('../../packages/cli/bin/hdre.js', import.meta.url));
 const dir = mkdtempSync(join(tmpdir(), 'hdre-ultrahdr-cli-'));
 afterAll(() => rmSync(dir, { recursive: true, force: true }));
 
-/** @returns {Promise<{status: number | null, stdout: string, stderr: string}>} */
-function hdre(...args) {
-  return new Promise((done, fail) => {
-    const child = spawn(process.execPath, [BIN, ...args], { cwd: dir, stdio: ['ignore', 'pipe', 'pipe'] });
-    let stdout = '';
-    let stderr = '';
-    child.stdout.on('data', (d) => (stdout += d));
-    child.stderr.on('data', (d) => (stderr += d));
-    child.on('error', fail);
-    child.on('close', (status) => done({ status, stdout, stderr }));
-  });
-}
+/** `hdre ...args` run in the test folder (tests/helpers/run-cli.js). */
+const hdre = (/** @type {string[]} */ ...args) => runHdre(dir, args);
 
 /** 64×32 panorama: a sky ramp 0.05..3, a 2×2 sun of 5e4 at (40, 8), black bottom rows. */
 function panorama() {
